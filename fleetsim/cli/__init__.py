@@ -1,0 +1,54 @@
+"""The ``fleetsim`` command. Each sub-command lives in its own module with a ``register(subparsers)``."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import logging
+import sys
+from collections.abc import Sequence
+
+from fleetsim import __version__
+from fleetsim.exceptions import FleetsimError
+
+#: Sub-command modules, each exposing ``register(subparsers)``; a module may be absent while being built.
+_COMMAND_MODULES = ("run", "weather", "report", "bench")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="fleetsim",
+        description=(
+            "Discrete-event simulation of autonomous electric and hybrid tractor fleets: "
+            "field work, charging logistics (conductive charging, battery exchange), "
+            "diesel references and soil workability from hourly weather."
+        ),
+    )
+    parser.add_argument("--version", action="version", version=f"fleetsim {__version__}")
+    parser.add_argument("-v", "--verbose", action="store_true", help="log diagnostics to stderr")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    for name in _COMMAND_MODULES:
+        try:
+            module = importlib.import_module(f"fleetsim.cli.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name == f"fleetsim.cli.{name}":
+                continue
+            raise
+        module.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    try:
+        return int(args.func(args) or 0)
+    except FleetsimError as exc:
+        print(f"fleetsim: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
