@@ -1,0 +1,103 @@
+"""Reading YAML into the schema, with errors that name the file, the field path, the value and what is allowed."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, TypeVar
+
+import yaml
+from pydantic import BaseModel, TypeAdapter, ValidationError
+
+from fleetsim.exceptions import ConfigError
+
+M = TypeVar("M", bound=BaseModel)
+
+_MISSING = object()
+
+
+def field_path(loc: tuple[Any, ...]) -> str:
+    """``('fields', 2, 'area_ha')`` → ``fields[2].area_ha`` (pydantic's union tags are dropped)."""
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        elif isinstance(part, str) and ("[" in part or part.startswith("function-")):
+            continue  # a union member tag such as 'ConductiveChargingSpec' is not a user-visible field
+        else:
+            out += f".{part}" if out else str(part)
+    return out or "(top level)"
+
+
+def _value_at(data: Any, loc: tuple[Any, ...]) -> Any:
+    cur = data
+    for part in loc:
+        try:
+            cur = cur[part]
+        except (KeyError, IndexError, TypeError):
+            return _MISSING
+    return cur
+
+
+def config_error_from(exc: ValidationError, file: Any, data: Any, prefix: str = "") -> ConfigError:
+    """The first error of a pydantic ValidationError as a :class:`ConfigError`."""
+    err = exc.errors(include_url=False)[0]
+    loc = tuple(err.get("loc", ()))
+    # Drop discriminator tags (e.g. 'conductive') that pydantic inserts after a tagged-union field.
+    clean: list[Any] = []
+    cur = data
+    for part in loc:
+        if isinstance(cur, dict) and isinstance(part, str) and part not in cur and clean and err["type"] != "missing":
+            # a union tag such as 'battery_exchange': skip it when it is not a key of the data
+            if part in {"conductive", "battery_exchange", "pump", "autonomous", "manned"}:
+                continue
+        clean.append(part)
+        cur = cur.get(part) if isinstance(cur, dict) else (cur[part] if isinstance(cur, list) and isinstance(part, int) and part < len(cur) else None)
+    loc = tuple(clean)
+    path = field_path(loc)
+    if prefix:
+        path = f"{prefix}.{path}" if path != "(top level)" else prefix
+    kind = err["type"]
+    if kind == "missing":
+        return ConfigError(file, path, None, "a required field is missing")
+    if kind == "extra_forbidden":
+        value = err.get("input")
+        return ConfigError(file, path, value, "unknown key (not part of the schema)")
+    value = _value_at(data, loc)
+    if value is _MISSING:
+        value = err.get("input")
+    msg = err["msg"]
+    if msg.startswith("Value error, "):
+        msg = msg[len("Value error, "):]
+    return ConfigError(file, path, value, msg)
+
+
+def read_yaml(path: str | Path) -> dict[str, Any]:
+    """Read a YAML mapping; a missing file or a syntax error is a ConfigError naming the file."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(path, "(file)", str(path), "file not found")
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "(file)"
+        raise ConfigError(path, where, None, f"not valid YAML: {getattr(exc, 'problem', exc)}") from None
+    if not isinstance(data, dict):
+        raise ConfigError(path, "(top level)", type(data).__name__, "the file must hold a mapping of keys")
+    return data
+
+
+def validate(model: type[M], data: Any, file: Any, prefix: str = "") -> M:
+    """Validate ``data`` against ``model``, turning the first pydantic error into a :class:`ConfigError`."""
+    try:
+        return TypeAdapter(model).validate_python(data)
+    except ValidationError as exc:
+        raise config_error_from(exc, file, data, prefix) from None
+
+
+def load_farm(path: str | Path):  # -> FarmSpec
+    """Read and validate a farm file (``farms/*.yaml``)."""
+    from fleetsim.config.schema import FarmSpec
+
+    data = read_yaml(path)
+    return validate(FarmSpec, data, path)

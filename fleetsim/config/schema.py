@@ -1,0 +1,309 @@
+"""The validated, frozen configuration schema: farms, vehicles, energy supply, schedules, systems.
+
+Every model forbids unknown keys and is frozen; a component receives its spec object and never digs in dicts.
+Defaults mirror SPEC §3–§10 (the study's values) and are listed in ``docs/config.md``.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+from fleetsim.physics.fieldwork import load_physics_defaults
+
+#: The physical constants of SPEC §5–§8 live in data/physics_defaults.yaml; the schema's defaults come from there.
+_D = load_physics_defaults()
+
+PositiveFloat = Annotated[float, Field(gt=0)]
+NonNegativeFloat = Annotated[float, Field(ge=0)]
+Fraction = Annotated[float, Field(gt=0, le=1)]
+
+_MONTH_DAY = re.compile(r"^(0[1-9]|1[0-2])-(0[1-9]|[12][0-9]|3[01])$")
+
+
+class Spec(BaseModel):
+    """Base of every spec: frozen, unknown keys rejected."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", validate_default=True)
+
+
+def _check_month_day(value: str) -> str:
+    if not _MONTH_DAY.match(value):
+        raise ValueError(f"expected a date 'MM-DD', got {value!r}")
+    return value
+
+
+# --------------------------------------------------------------------------- farm
+class FieldSpec(Spec):
+    """One field of the farm (SPEC §3 table)."""
+
+    n: Annotated[int, Field(ge=1)]
+    crop: str
+    area_ha: PositiveFloat
+    distance_km: NonNegativeFloat
+
+
+class SlotSpec(Spec):
+    """One slot of the task list: per crop, the operation (crops not listed have none)."""
+
+    period: str
+    operations: dict[str, str]
+
+
+class PeriodSpec(Spec):
+    """A working period. ``opens`` is a date 'MM-DD' or ``first_workable`` (the first hour workable for the
+    period's first task)."""
+
+    name: str
+    opens: str
+
+    @field_validator("opens")
+    @classmethod
+    def _opens(cls, v: str) -> str:
+        return v if v == "first_workable" else _check_month_day(v)
+
+
+class SoilModelSpec(Spec):
+    """Parameters of the soil water balance (SPEC §4.3)."""
+
+    substeps_per_hour: Annotated[int, Field(ge=1, le=3600)] = 20
+    initial_moisture: Literal["field_capacity"] | NonNegativeFloat = "field_capacity"
+    negative_temperature_et: Literal["zero", "signed"] = "zero"
+
+
+class WorkabilitySpec(Spec):
+    """Workability criteria (SPEC §4.4): ``default`` for every operation, ``by_operation`` overrides.
+
+    A criterion is 'F*FC' (a factor of field capacity), 'FC', 'plastic_limit' or a number in mm.
+    """
+
+    default: str | PositiveFloat = "0.85*FC"
+    by_operation: dict[str, str | PositiveFloat] = Field(default_factory=lambda: {"plough": "1.10*FC"})
+
+    def criterion(self, operation: str) -> str | float:
+        return self.by_operation.get(operation, self.default)
+
+
+class FieldConstantsSpec(Spec):
+    """Field-work constants (SPEC §5)."""
+
+    field_speed_kmh: PositiveFloat = _D["field_speed_kmh"]
+    field_efficiency: Fraction = _D["field_efficiency"]
+    rolling_resistance: NonNegativeFloat = _D["rolling_resistance_field"]
+    motion_resistance_bn: PositiveFloat = _D["motion_resistance_bn"]
+    slip: Annotated[float, Field(ge=0, lt=1)] = _D["slip"]
+    field_gradient_deg: Annotated[float, Field(ge=0, lt=45)] = _D["field_gradient_deg"]
+
+
+class RoadConstantsSpec(Spec):
+    """Road-transport constants (SPEC §6)."""
+
+    cruise_speed_kmh: PositiveFloat = _D["road_cruise_speed_kmh"]
+    accel_time_min: PositiveFloat = _D["accel_time_min"]
+    rolling_resistance: NonNegativeFloat = _D["rolling_resistance_road"]
+    drag_coefficient: NonNegativeFloat = _D["drag_coefficient"]
+    frontal_area_m2: NonNegativeFloat = _D["frontal_area_m2"]
+    air_density_kg_m3: NonNegativeFloat = _D["air_density_kg_m3"]
+
+
+class FarmSpec(Spec):
+    """A farm: fields, crops, the task list, soil and implements (SPEC §3–§5)."""
+
+    name: str
+    description: str = ""
+    soil: str = "clay loam"
+    season_start: str = "03-16"
+    season_end_h: PositiveFloat | None = None
+    implements: str = "lagnelov_model.csv"
+    width_rule: Literal["power_limited", "fixed"] = "power_limited"
+    draft_correction: PositiveFloat = _D["draft_correction"]
+    workability: WorkabilitySpec = WorkabilitySpec()
+    soil_model: SoilModelSpec = SoilModelSpec()
+    field_constants: FieldConstantsSpec = FieldConstantsSpec()
+    road: RoadConstantsSpec = RoadConstantsSpec()
+    fields: tuple[FieldSpec, ...]
+    periods: tuple[PeriodSpec, ...]
+    slots: tuple[SlotSpec, ...]
+
+    @field_validator("season_start")
+    @classmethod
+    def _season_start(cls, v: str) -> str:
+        return _check_month_day(v)
+
+    @model_validator(mode="after")
+    def _references(self) -> FarmSpec:
+        ns = [f.n for f in self.fields]
+        if len(set(ns)) != len(ns):
+            raise ValueError(f"field numbers n must be unique, got {ns}")
+        if not self.fields:
+            raise ValueError("a farm needs at least one field")
+        period_names = [p.name for p in self.periods]
+        if len(set(period_names)) != len(period_names):
+            raise ValueError(f"period names must be unique, got {period_names}")
+        crops = {f.crop for f in self.fields}
+        seen_periods: list[str] = []
+        for i, slot in enumerate(self.slots):
+            if slot.period not in period_names:
+                raise ValueError(f"slots[{i}].period {slot.period!r} is not one of the periods {period_names}")
+            for crop in slot.operations:
+                if crop not in crops:
+                    raise ValueError(f"slots[{i}].operations names crop {crop!r}, grown on no field (crops: {sorted(crops)})")
+            if seen_periods and slot.period != seen_periods[-1]:
+                if slot.period in seen_periods:
+                    raise ValueError(f"slots[{i}]: the slots of period {slot.period!r} must be consecutive")
+            if not seen_periods or slot.period != seen_periods[-1]:
+                seen_periods.append(slot.period)
+        order = [p for p in period_names if p in seen_periods]
+        if order != seen_periods:
+            raise ValueError(f"slots must follow the order of the periods {period_names}, got {seen_periods}")
+        return self
+
+    @property
+    def total_area_ha(self) -> float:
+        return sum(f.area_ha for f in self.fields)
+
+    def operations(self) -> set[str]:
+        return {op for s in self.slots for op in s.operations.values()}
+
+
+# --------------------------------------------------------------------------- vehicles
+class BatterySpec(Spec):
+    """A traction battery (SPEC §7, L2020 Eq. 2)."""
+
+    rated_kwh: PositiveFloat = 50.0
+    soc_min: Annotated[float, Field(ge=0, lt=1)] = _D["soc_min"]
+    soc_max: Fraction = _D["soc_max"]
+    battery_efficiency: Fraction = _D["battery_efficiency"]
+    motor_efficiency: Fraction = _D["motor_efficiency"]
+
+    @model_validator(mode="after")
+    def _window(self) -> BatterySpec:
+        if self.soc_min >= self.soc_max:
+            raise ValueError(f"soc_min ({self.soc_min}) must be below soc_max ({self.soc_max})")
+        return self
+
+
+class DieselTankSpec(Spec):
+    """A diesel tank and engine (SPEC §7, L2020 §2.8)."""
+
+    tank_l: PositiveFloat = _D["diesel_tank_l"]
+    density_kg_per_l: PositiveFloat = _D["diesel_density_kg_per_l"]
+    net_calorific_value_mj_per_kg: PositiveFloat = _D["diesel_net_calorific_value_mj_per_kg"]
+    engine_efficiency: Fraction = _D["diesel_engine_efficiency"]
+
+
+class VehicleSpec(Spec):
+    """The vehicles of a system: all identical (SPEC §7)."""
+
+    count: Annotated[int, Field(ge=1, le=100)] = 2
+    powertrain: Literal["battery_electric", "diesel", "series_hybrid"] = "battery_electric"
+    power_kw: PositiveFloat = _D["vehicle_power_kw"]
+    mass_kg: PositiveFloat = _D["mass_kg"]
+    transmission_efficiency: Fraction = _D["transmission_efficiency"]
+    battery: BatterySpec | None = None
+    diesel: DieselTankSpec | None = None
+
+    @model_validator(mode="after")
+    def _store(self) -> VehicleSpec:
+        if self.powertrain == "battery_electric":
+            if self.diesel is not None:
+                raise ValueError("a battery_electric vehicle has no 'diesel' tank")
+            if self.battery is None:
+                object.__setattr__(self, "battery", BatterySpec())
+        elif self.powertrain == "diesel":
+            if self.battery is not None:
+                raise ValueError("a diesel vehicle has no 'battery'")
+            if self.diesel is None:
+                object.__setattr__(self, "diesel", DieselTankSpec())
+        return self
+
+
+# --------------------------------------------------------------------------- energy supply
+class ConductiveChargingSpec(Spec):
+    """CC: N_C chargers of P_C kW at the farm (SPEC §8)."""
+
+    kind: Literal["conductive"]
+    chargers: Annotated[int, Field(ge=1, le=100)] = 1
+    charger_power_kw: PositiveFloat = _D["vehicle_power_kw"]
+    charger_efficiency: Fraction = _D["charger_efficiency"]
+
+
+class BatteryExchangeSpec(Spec):
+    """BES: a store of full batteries, swaps of ``swap_time_min``, N_C chargers for depleted batteries (SPEC §8).
+
+    ``spare_batteries`` counts the full batteries at the station at the start. ``additional_batteries`` is the
+    study's N_B, mapped as its authors' model does to N_B + N_V full batteries at the station (SPEC §16). Give
+    one of them.
+    """
+
+    kind: Literal["battery_exchange"]
+    chargers: Annotated[int, Field(ge=1, le=100)] = 1
+    charger_power_kw: PositiveFloat = _D["vehicle_power_kw"]
+    charger_efficiency: Fraction = _D["charger_efficiency"]
+    spare_batteries: Annotated[int, Field(ge=0, le=1000)] | None = None
+    additional_batteries: Annotated[int, Field(ge=0, le=1000)] | None = None
+    swap_time_min: NonNegativeFloat = 10.0
+    swap_stations: Literal["unlimited"] | Annotated[int, Field(ge=1)] = "unlimited"
+
+    @model_validator(mode="after")
+    def _one_count(self) -> BatteryExchangeSpec:
+        if (self.spare_batteries is None) == (self.additional_batteries is None):
+            raise ValueError("give exactly one of 'spare_batteries' (station's full batteries) and "
+                             "'additional_batteries' (the study's N_B → N_B + N_V)")
+        return self
+
+    def station_batteries(self, n_vehicles: int) -> int:
+        if self.spare_batteries is not None:
+            return self.spare_batteries
+        assert self.additional_batteries is not None
+        return self.additional_batteries + n_vehicles
+
+
+class PumpSpec(Spec):
+    """The diesel pump (SPEC §8): ``pumps`` pumps of ``flow_l_per_min``."""
+
+    kind: Literal["pump"]
+    pumps: Annotated[int, Field(ge=1, le=100)] = 1
+    flow_l_per_min: PositiveFloat = _D["pump_flow_l_per_min"]
+
+
+EnergySupplySpec = Annotated[
+    ConductiveChargingSpec | BatteryExchangeSpec | PumpSpec, Field(discriminator="kind")
+]
+
+
+# --------------------------------------------------------------------------- schedules
+class AutonomousSchedule(Spec):
+    kind: Literal["autonomous"]
+
+
+class MannedSchedule(Spec):
+    """At most ``hours_per_day`` of work per calendar day (SPEC §10)."""
+
+    kind: Literal["manned"]
+    hours_per_day: Annotated[float, Field(gt=0, le=24)] = 10.0
+
+
+ScheduleSpec = Annotated[AutonomousSchedule | MannedSchedule, Field(discriminator="kind")]
+
+
+class SystemSpec(Spec):
+    """A system: a fleet of vehicles, their energy supply, schedule and dispatch policy."""
+
+    name: str
+    vehicles: VehicleSpec = VehicleSpec()
+    energy_supply: EnergySupplySpec
+    schedule: ScheduleSpec = AutonomousSchedule(kind="autonomous")
+    dispatch: Literal["slot_then_field"] = "slot_then_field"
+
+    @model_validator(mode="after")
+    def _compatible(self) -> SystemSpec:
+        kind = self.energy_supply.kind
+        pt = self.vehicles.powertrain
+        if pt == "battery_electric" and kind == "pump":
+            raise ValueError("a battery_electric fleet needs 'conductive' or 'battery_exchange' energy supply, not 'pump'")
+        if pt == "diesel" and kind != "pump":
+            raise ValueError(f"a diesel fleet needs energy_supply kind 'pump', not {kind!r}")
+        return self

@@ -1,0 +1,53 @@
+"""The powertrain protocol: what the DES asks a vehicle's powertrain (SPEC §7, §12.5).
+
+The DES thinks in energy *at the wheels*. A powertrain converts it into what its on-board store holds (battery
+energy, diesel litres, or both for a hybrid), tells how much wheel energy the store can still deliver, and how
+much store must be put back to be full again. Stores are small immutable records so that the ledger can check
+the energy balance of every run.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+
+@dataclass(frozen=True, slots=True)
+class Store:
+    """The contents of a vehicle's on-board energy store above its reserve.
+
+    battery_kwh : usable battery energy above θ_min [kWh] (0 for diesel)
+    fuel_l : diesel in the tank [L] (0 for battery-electric)
+    """
+
+    battery_kwh: float = 0.0
+    fuel_l: float = 0.0
+
+
+@dataclass(frozen=True, slots=True)
+class Draw:
+    """What delivering some wheel energy took from the store."""
+
+    battery_kwh: float = 0.0
+    fuel_l: float = 0.0
+
+
+@runtime_checkable
+class Powertrain(Protocol):
+    """A vehicle powertrain as the fleet DES sees it."""
+
+    #: "battery_electric", "diesel" or "series_hybrid"
+    kind: str
+
+    def full_store(self) -> Store:
+        """The store right after a full recharge/refuel/swap."""
+        ...
+
+    def wheel_capacity_kwh(self, store: Store, operation: str | None) -> float:
+        """Wheel energy [kWh] the store can still deliver (before its reserve) for ``operation``
+        (None: road transport)."""
+        ...
+
+    def draw(self, store: Store, wheel_kwh: float, operation: str | None) -> tuple[Store, Draw]:
+        """Deliver ``wheel_kwh`` at the wheels for ``operation``; return the new store and what it took."""
+        ...

@@ -1,0 +1,81 @@
+"""Dispatch policies: which field-task a vehicle works next (SPEC §3).
+
+The default, :class:`SlotThenField`, is the study's: slot by slot; within a slot, fields in order n; every vehicle
+of the system works the current field-task together. Periods open at their date, or when the previous period's
+last task is done, whichever is later; the first period may open at the first hour workable for its first task.
+Other policies (one vehicle per field, queue-aware dispatch) implement the same small interface:
+``start()``, ``task_for(vehicle)``, ``changed`` (an event that fires whenever the answer may have changed) and
+``finished``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import simpy
+
+from fleetsim.sim.tasks import FieldTask
+
+
+@dataclass
+class Period:
+    """A working period and its field-tasks, in work order."""
+
+    name: str
+    opens_h: float | None  # None: at the first hour workable for its first task
+    tasks: list[FieldTask]
+    opened_h: float | None = None
+    done_h: float | None = None
+    first_workable_h: float | None = field(default=None)
+
+
+class SlotThenField:
+    """The study's dispatch: one current field-task for the whole fleet (SPEC §3)."""
+
+    name = "slot_then_field"
+
+    def __init__(self, env: simpy.Environment, periods: list[Period]) -> None:
+        self.env = env
+        self.periods = periods
+        self.current: FieldTask | None = None
+        self.changed = env.event()
+        self.finished = False
+
+    def start(self) -> simpy.Process:
+        return self.env.process(self._calendar())
+
+    def task_for(self, vehicle: int) -> FieldTask | None:
+        return self.current
+
+    def _set_current(self, task: FieldTask | None) -> None:
+        self.current = task
+        if task is not None:
+            task.opened_h = self.env.now
+        changed, self.changed = self.changed, self.env.event()
+        changed.succeed()
+
+    def _calendar(self):
+        env = self.env
+        for period in self.periods:
+            if not period.tasks:
+                continue
+            if period.opens_h is None:
+                first = period.tasks[0].workability.next_workable_time_h(env.now)
+                period.first_workable_h = first
+                open_h = first
+            else:
+                open_h = max(period.opens_h, env.now)
+            if math.isinf(open_h):
+                return  # never workable within the weather record: the rest stays unfinished
+            if open_h > env.now:
+                yield env.timeout(open_h - env.now)
+            period.opened_h = env.now
+            for task in period.tasks:
+                self._set_current(task)
+                yield task.done
+            period.done_h = env.now
+            self._set_current(None)
+        self.finished = True
+        changed, self.changed = self.changed, env.event()
+        changed.succeed()

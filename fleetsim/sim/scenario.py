@@ -1,0 +1,235 @@
+"""One scenario-year: a system on a farm through one weather season (SPEC §1, §9–§11).
+
+:func:`run_scenario_year` is a plain function of frozen specs and a season, so any batch worker can call it. It
+builds the environment, the field-tasks, the dispatcher, the energy supply and the tractors, runs the season,
+checks the run's invariants (raising :class:`~fleetsim.exceptions.InvariantError` with the numbers) and returns
+tidy records.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import simpy
+
+from fleetsim.config.schema import FarmSpec, MannedSchedule, SystemSpec
+from fleetsim.exceptions import InvariantError
+from fleetsim.powertrain import make_powertrain
+from fleetsim.sim.dispatch import Period, SlotThenField
+from fleetsim.sim.ledger import STATES, Ledger
+from fleetsim.sim.prepare import SPRING_HOURS, SeasonSoil, field_operations, road_trips, season_soil
+from fleetsim.sim.supply import BatteryExchange, make_supply
+from fleetsim.sim.tasks import FieldTask, TaskDef
+from fleetsim.sim.tractor import Schedule, Tractor
+from fleetsim.weather.dataset import WeatherSeason
+
+#: Relative tolerance of the energy and area balances.
+BALANCE_RTOL = 1e-9
+
+
+class FleetEnv(simpy.Environment):
+    """A thin ``simpy.Environment`` carrying the run's ledger (desmod style)."""
+
+    def __init__(self, ledger: Ledger) -> None:
+        super().__init__()
+        self.ledger = ledger
+
+    @property
+    def events_scheduled(self) -> int:
+        """Number of events scheduled so far (SimPy's own event id counter)."""
+        return int(repr(self._eid)[6:-1])
+
+
+@dataclass
+class ScenarioResult:
+    """Tidy records of one scenario-year."""
+
+    run: dict[str, Any]
+    vehicles: list[dict[str, Any]]
+    tasks: list[dict[str, Any]]
+    states: dict[str, np.ndarray]
+    events: int = 0
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+def task_definitions(farm: FarmSpec) -> list[TaskDef]:
+    """The field-tasks in work order: slot by slot, fields in order n (SPEC §3)."""
+    fields = sorted(farm.fields, key=lambda f: f.n)
+    out: list[TaskDef] = []
+    for s, slot in enumerate(farm.slots, start=1):
+        for f in fields:
+            op = slot.operations.get(f.crop)
+            if op is not None:
+                out.append(TaskDef(len(out), slot.period, s, f.n, f.crop, op, f.area_ha, f.distance_km))
+    return out
+
+
+def season_end_h(farm: FarmSpec, season: WeatherSeason) -> float:
+    end = float(season.n_hours)
+    return min(end, farm.season_end_h) if farm.season_end_h is not None else end
+
+
+def run_scenario_year(farm: FarmSpec, system: SystemSpec, season: WeatherSeason, *, soil: SeasonSoil | None = None) -> ScenarioResult:
+    """Simulate ``system`` on ``farm`` through ``season`` and return its records (SPEC §11)."""
+    soil = soil if soil is not None else season_soil(farm, season)
+    vehicle = system.vehicles
+    n = vehicle.count
+    ledger = Ledger(n)
+    env = FleetEnv(ledger)
+    powertrain = make_powertrain(vehicle)
+    ops = field_operations(farm, vehicle)
+    trips = road_trips(farm, vehicle)
+
+    tasks: list[FieldTask] = []
+    periods: list[Period] = []
+    by_period: dict[str, list[FieldTask]] = {p.name: [] for p in farm.periods}
+    for d in task_definitions(farm):
+        criterion = str(farm.workability.criterion(d.operation))
+        t = FieldTask(env, d, ops[d.operation], soil.workability[criterion])
+        tasks.append(t)
+        by_period[d.period].append(t)
+    for p in farm.periods:
+        opens = None if p.opens == "first_workable" else float(season.hour_of_date(p.opens))
+        periods.append(Period(p.name, opens, by_period[p.name]))
+    dispatcher = SlotThenField(env, periods)
+    supply = make_supply(env, system.energy_supply, ledger, powertrain, n)
+    schedule = Schedule(system.schedule.hours_per_day if isinstance(system.schedule, MannedSchedule) else None)
+
+    end_h = season_end_h(farm, season)
+    for v in range(n):
+        ledger.set_state(v, "idle", 0.0)
+    tractors = [
+        Tractor(v, env, powertrain=powertrain, dispatcher=dispatcher, supply=supply, ledger=ledger, trips=trips, schedule=schedule)
+        for v in range(n)
+    ]
+    if isinstance(supply, BatteryExchange):
+        for tr in tractors:
+            tr.battery = supply.vehicle_battery(tr.id)
+    dispatcher.start()
+    stop = env.all_of([tr.process for tr in tractors]) | env.timeout(end_h)
+    env.run(until=stop)
+    stop_h = min(env.now, end_h)
+    ledger.close(stop_h)
+
+    check_invariants(ledger, tasks, tractors, supply, n)
+    return _records(farm, system, season, soil, ledger, tasks, periods, tractors, stop_h, env.events_scheduled)
+
+
+def check_invariants(ledger: Ledger, tasks: list[FieldTask], tractors: list[Tractor], supply, n: int) -> None:
+    """The invariants of SPEC §15, checked on every run; a broken one raises with the numbers."""
+    ledger.check_time()
+    # energy drawn = energy put back + (initial stored − final stored)
+    initial = supply.initial_energy(n)
+    final = supply.stored_energy(tractors)
+    drawn_b = sum(a.battery_drawn_kwh for a in ledger.accounts)
+    drawn_f = sum(a.fuel_drawn_l for a in ledger.accounts)
+    for what, drawn, back, init, fin in (
+        ("battery energy (kWh)", drawn_b, ledger.battery_charged_kwh, initial.battery_kwh, final.battery_kwh),
+        ("diesel (L)", drawn_f, ledger.fuel_refuelled_l, initial.fuel_l, final.fuel_l),
+    ):
+        expected = back + init - fin
+        if abs(drawn - expected) > BALANCE_RTOL * max(1.0, abs(drawn), abs(init)):
+            raise InvariantError(f"{what} balance broken: drawn {drawn:.9g}, recharged {back:.9g} + stored "
+                                 f"{init:.9g} → {fin:.9g} gives {expected:.9g}")
+    supply.check(tractors)
+    # area worked + area unfinished = area required
+    worked = sum(a.field_area_ha for a in ledger.accounts)
+    unfinished = sum(t.remaining_at_end() for t in tasks)
+    required = sum(t.defn.area_ha for t in tasks)
+    if abs(worked + unfinished - required) > 1e-6 * max(required, 1.0):
+        raise InvariantError(f"area balance broken: worked {worked:.9g} ha + unfinished {unfinished:.9g} ha ≠ "
+                             f"required {required:.9g} ha")
+
+
+def _period_days(p: Period, stop_h: float) -> float:
+    if p.opened_h is None or p.done_h is None:
+        return math.nan
+    return (p.done_h - p.opened_h) / 24.0
+
+
+def _records(farm, system, season, soil, ledger: Ledger, tasks, periods, tractors, stop_h: float, events: int) -> ScenarioResult:
+    hours = ledger.state_hours()
+    days = hours / 24.0
+    complete = all(t.completed_h is not None for t in tasks)
+    active_h = 0.0
+    for p in periods:
+        if p.opened_h is not None:
+            active_h += (p.done_h if p.done_h is not None else stop_h) - p.opened_h
+    by_name = {p.name: p for p in periods}
+    spring = periods[0] if periods else None
+    first_workable = soil.tillage.next_workable_time_h(0.0)
+    unfinished = {t.defn.index: t.remaining_at_end() for t in tasks}
+    area = sum(t.defn.area_ha for t in tasks)
+    field_transport_h = hours[:, STATES.index("field_work")].sum() + hours[:, STATES.index("transport")].sum()
+    waits = ledger.queue_waits
+    acc = ledger.accounts
+    wheel_kwh = sum(a.wheel_road_kwh + sum(a.wheel_field_kwh.values()) for a in acc)
+    spring_end = min(SPRING_HOURS, soil.n_hours)
+    run: dict[str, Any] = {
+        "system": system.name,
+        "season": season.label,
+        "complete": complete,
+        "t_d_days": active_h / 24.0,
+        "t_spring_days": (
+            (spring.done_h - spring.opened_h) / 24.0 if spring is not None and spring.done_h is not None and spring.opened_h is not None else math.nan
+        ),
+        "t_summer_days": _period_days(by_name["summer"], stop_h) if "summer" in by_name else math.nan,
+        "t_autumn_days": _period_days(by_name["autumn"], stop_h) if "autumn" in by_name else math.nan,
+        "first_workable_h": first_workable,
+        "grid_energy_kwh": ledger.grid_kwh,
+        "diesel_l": sum(a.fuel_drawn_l for a in acc),
+        "wheel_energy_kwh": wheel_kwh,
+        "charges": sum(a.charges for a in acc),
+        "swaps": sum(a.swaps for a in acc),
+        "refuels": sum(a.refuels for a in acc),
+        "queue_wait_h_mean": float(np.mean(waits)) if waits else 0.0,
+        "queue_length_max": ledger.queue_length_max,
+        "hours_per_ha": field_transport_h / area if area else math.nan,
+        "unfinished_ha": sum(unfinished.values()),
+    }
+    for i, s in enumerate(STATES):
+        key = "field_work_days" if s == "field_work" else f"{s}_days"
+        run[key] = float(days[:, i].mean())
+    run["workable_fraction_tillage"] = soil.tillage.workable_fraction()
+    run["workable_fraction_ploughing"] = soil.ploughing.workable_fraction()
+    run["workable_fraction_tillage_spring"] = soil.tillage.workable_fraction(0, spring_end)
+    run["workable_fraction_ploughing_spring"] = soil.ploughing.workable_fraction(0, spring_end)
+    run["simulated_h"] = stop_h
+
+    vehicles = []
+    for v, a in enumerate(acc):
+        row: dict[str, Any] = {"system": system.name, "season": season.label, "vehicle": v}
+        for i, s in enumerate(STATES):
+            row[f"{s}_h"] = float(hours[v, i])
+        row.update(
+            runs=a.runs, charges=a.charges, swaps=a.swaps, refuels=a.refuels,
+            field_area_ha=a.field_area_ha, wheel_road_kwh=a.wheel_road_kwh,
+            wheel_field_kwh=sum(a.wheel_field_kwh.values()), battery_drawn_kwh=a.battery_drawn_kwh,
+            diesel_l=a.fuel_drawn_l,
+        )
+        vehicles.append(row)
+
+    task_rows = []
+    for t in tasks:
+        d = t.defn
+        wheel_by_op = t.op
+        task_rows.append({
+            "system": system.name, "season": season.label, "task": d.index, "period": d.period, "slot": d.slot,
+            "field": d.field_n, "crop": d.crop, "operation": d.operation, "area_ha": d.area_ha,
+            "distance_km": d.distance_km, "width_m": wheel_by_op.width_m, "field_power_kw": wheel_by_op.field_power_kw,
+            "work_rate_ha_per_h": wheel_by_op.work_rate_ha_per_h,
+            "opened_h": t.opened_h if t.opened_h is not None else math.nan,
+            "completed_h": t.completed_h if t.completed_h is not None else math.nan,
+            "unfinished_ha": unfinished[d.index],
+        })
+    veh, st, start, end = ledger.state_table()
+    states = {"vehicle": veh, "state": np.array(STATES, dtype=object)[st], "start_h": start, "end_h": end}
+    wheel_ops: dict[str, float] = {}
+    for a in acc:
+        for k, val in a.wheel_field_kwh.items():
+            wheel_ops[k] = wheel_ops.get(k, 0.0) + val
+    return ScenarioResult(run=run, vehicles=vehicles, tasks=task_rows, states=states, events=events,
+                          extra={"wheel_field_kwh_by_operation": wheel_ops})

@@ -1,0 +1,234 @@
+"""Energy supply at the farm (SPEC §8): conductive chargers, the battery-exchange station, the diesel pump.
+
+Each supply is a policy object with ``replenish(vehicle)`` (a SimPy generator the tractor ``yield from``s: it
+queues, then charges, swaps or refuels and leaves the vehicle full), ``service_time_h(store)`` (how long a
+replenishment of a vehicle with that store would take without queueing, for the manned schedule) and
+``check(...)`` (its own invariants at the end of a run).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import simpy
+
+from fleetsim.config.schema import BatteryExchangeSpec, ConductiveChargingSpec, PumpSpec
+from fleetsim.exceptions import InvariantError
+from fleetsim.physics.energy import charge_time_h, grid_energy_kwh, refuel_time_h
+from fleetsim.powertrain.base import Powertrain, Store
+from fleetsim.sim.ledger import Ledger
+
+
+class ChargerBank:
+    """N_C chargers: a FIFO ``simpy.Resource`` plus a slot table proving no charger serves two users."""
+
+    def __init__(self, env: simpy.Environment, n: int) -> None:
+        self.resource = simpy.Resource(env, capacity=n)
+        self.busy = [False] * n
+        self.sessions = 0
+
+    def take(self) -> int:
+        for i, b in enumerate(self.busy):
+            if not b:
+                self.busy[i] = True
+                self.sessions += 1
+                return i
+        raise InvariantError(f"a charger was granted while all {len(self.busy)} chargers were busy")
+
+    def free(self, slot: int) -> None:
+        if not self.busy[slot]:
+            raise InvariantError(f"charger {slot} released while idle")
+        self.busy[slot] = False
+
+
+class _Queueing:
+    """Shared queue bookkeeping: the vehicle is in ``charge_queue`` only while it really waits."""
+
+    env: simpy.Environment
+    ledger: Ledger
+
+    def _wait(self, vehicle, event):
+        if event.triggered:
+            yield event
+            return event.value
+        t0 = self.env.now
+        self.ledger.set_state(vehicle.id, "charge_queue", t0)
+        self.ledger.enter_queue()
+        value = yield event
+        self.ledger.leave_queue(self.env.now - t0)
+        return value
+
+
+class ConductiveCharging(_Queueing):
+    """CC: the vehicle queues for one of N_C chargers and charges linearly to θ_max (L2020 Eq. 15)."""
+
+    def __init__(self, env: simpy.Environment, spec: ConductiveChargingSpec, ledger: Ledger, powertrain: Powertrain) -> None:
+        self.env = env
+        self.spec = spec
+        self.ledger = ledger
+        self.full = powertrain.full_store()
+        self.chargers = ChargerBank(env, spec.chargers)
+        # Eq. 15 and the grid energy are linear in the energy charged: evaluate them once per kWh.
+        self.h_per_kwh = float(charge_time_h(1.0, spec.charger_power_kw, spec.charger_efficiency))
+        self.grid_per_kwh = float(grid_energy_kwh(1.0, spec.charger_efficiency))
+
+    def service_time_h(self, store: Store) -> float:
+        return (self.full.battery_kwh - store.battery_kwh) * self.h_per_kwh
+
+    def replenish(self, vehicle):
+        env = self.env
+        req = self.chargers.resource.request()
+        yield from self._wait(vehicle, req)
+        slot = self.chargers.take()
+        self.ledger.set_state(vehicle.id, "charge", env.now)
+        need = self.full.battery_kwh - vehicle.store.battery_kwh
+        yield env.timeout(need * self.h_per_kwh)
+        vehicle.store = self.full
+        self.ledger.battery_charged_kwh += need
+        self.ledger.grid_kwh += need * self.grid_per_kwh
+        self.ledger.accounts[vehicle.id].charges += 1
+        self.chargers.free(slot)
+        self.chargers.resource.release(req)
+
+    def initial_energy(self, n_vehicles: int) -> Store:
+        return Store(battery_kwh=self.full.battery_kwh * n_vehicles)
+
+    def stored_energy(self, vehicles) -> Store:
+        return Store(battery_kwh=sum(v.store.battery_kwh for v in vehicles))
+
+    def check(self, vehicles) -> None:
+        if any(self.chargers.busy) and self.chargers.resource.count == 0:
+            raise InvariantError("a charger is marked busy with no vehicle on it")
+
+
+@dataclass
+class Battery:
+    """One traction battery of a battery-exchange system."""
+
+    id: int
+    store: Store
+
+
+class BatteryExchange(_Queueing):
+    """BES: a store of full batteries, ``swap_time_min`` swaps and N_C chargers for depleted ones (SPEC §8)."""
+
+    def __init__(self, env: simpy.Environment, spec: BatteryExchangeSpec, ledger: Ledger, powertrain: Powertrain, n_vehicles: int) -> None:
+        self.env = env
+        self.spec = spec
+        self.ledger = ledger
+        self.full = powertrain.full_store()
+        self.chargers = ChargerBank(env, spec.chargers)
+        self.n_station = spec.station_batteries(n_vehicles)
+        self.n_total = n_vehicles + self.n_station
+        self.store_full = simpy.Store(env)
+        self.store_full.items.extend(Battery(n_vehicles + i, self.full) for i in range(self.n_station))
+        self.charging: dict[int, Battery] = {}
+        self.stations = None if spec.swap_stations == "unlimited" else simpy.Resource(env, capacity=int(spec.swap_stations))
+        self.swap_h = spec.swap_time_min / 60.0
+        self.h_per_kwh = float(charge_time_h(1.0, spec.charger_power_kw, spec.charger_efficiency))
+        self.grid_per_kwh = float(grid_energy_kwh(1.0, spec.charger_efficiency))
+
+    def vehicle_battery(self, vehicle_id: int) -> Battery:
+        return Battery(vehicle_id, self.full)
+
+    def service_time_h(self, store: Store) -> float:
+        return self.swap_h
+
+    def replenish(self, vehicle):
+        env = self.env
+        station_req = None
+        if self.stations is not None:
+            station_req = self.stations.request()
+            yield from self._wait(vehicle, station_req)
+        battery = yield from self._wait(vehicle, self.store_full.get())
+        self.ledger.set_state(vehicle.id, "charge", env.now)
+        yield env.timeout(self.swap_h)
+        old = vehicle.battery
+        old.store = vehicle.store
+        vehicle.battery = battery
+        vehicle.store = battery.store
+        self.ledger.accounts[vehicle.id].swaps += 1
+        if station_req is not None:
+            self.stations.release(station_req)
+        self.charging[old.id] = old
+        env.process(self._recharge(old))
+
+    def _recharge(self, battery: Battery):
+        env = self.env
+        with self.chargers.resource.request() as req:
+            yield req
+            slot = self.chargers.take()
+            need = self.full.battery_kwh - battery.store.battery_kwh
+            yield env.timeout(need * self.h_per_kwh)
+            battery.store = self.full
+            self.ledger.battery_charged_kwh += need
+            self.ledger.grid_kwh += need * self.grid_per_kwh
+            self.chargers.free(slot)
+        del self.charging[battery.id]
+        self.store_full.put(battery)
+
+    def initial_energy(self, n_vehicles: int) -> Store:
+        return Store(battery_kwh=self.full.battery_kwh * self.n_total)
+
+    def stored_energy(self, vehicles) -> Store:
+        total = sum(v.store.battery_kwh for v in vehicles)
+        total += sum(b.store.battery_kwh for b in self.store_full.items)
+        total += sum(b.store.battery_kwh for b in self.charging.values())
+        return Store(battery_kwh=total)
+
+    def check(self, vehicles) -> None:
+        ids = [v.battery.id for v in vehicles] + [b.id for b in self.store_full.items] + list(self.charging)
+        if len(ids) != self.n_total or len(set(ids)) != self.n_total:
+            raise InvariantError(
+                f"battery count not conserved: {len(ids)} batteries found ({len(set(ids))} distinct), "
+                f"{self.n_total} in the system ({len(vehicles)} vehicles + {self.n_station} at the station)"
+            )
+
+
+class DieselPump(_Queueing):
+    """The diesel pump(s): refuel to full at ``flow_l_per_min`` (SPEC §8)."""
+
+    def __init__(self, env: simpy.Environment, spec: PumpSpec, ledger: Ledger, powertrain: Powertrain) -> None:
+        self.env = env
+        self.spec = spec
+        self.ledger = ledger
+        self.full = powertrain.full_store()
+        self.pumps = ChargerBank(env, spec.pumps)
+        self.h_per_l = float(refuel_time_h(1.0, spec.flow_l_per_min))
+
+    def service_time_h(self, store: Store) -> float:
+        return (self.full.fuel_l - store.fuel_l) * self.h_per_l
+
+    def replenish(self, vehicle):
+        env = self.env
+        req = self.pumps.resource.request()
+        yield from self._wait(vehicle, req)
+        slot = self.pumps.take()
+        self.ledger.set_state(vehicle.id, "charge", env.now)
+        litres = self.full.fuel_l - vehicle.store.fuel_l
+        yield env.timeout(litres * self.h_per_l)
+        vehicle.store = self.full
+        self.ledger.fuel_refuelled_l += litres
+        self.ledger.accounts[vehicle.id].refuels += 1
+        self.pumps.free(slot)
+        self.pumps.resource.release(req)
+
+    def initial_energy(self, n_vehicles: int) -> Store:
+        return Store(fuel_l=self.full.fuel_l * n_vehicles)
+
+    def stored_energy(self, vehicles) -> Store:
+        return Store(fuel_l=sum(v.store.fuel_l for v in vehicles))
+
+    def check(self, vehicles) -> None:
+        return None
+
+
+def make_supply(env, spec, ledger: Ledger, powertrain: Powertrain, n_vehicles: int):
+    """The supply policy object for an energy-supply spec."""
+    if isinstance(spec, ConductiveChargingSpec):
+        return ConductiveCharging(env, spec, ledger, powertrain)
+    if isinstance(spec, BatteryExchangeSpec):
+        return BatteryExchange(env, spec, ledger, powertrain, n_vehicles)
+    if isinstance(spec, PumpSpec):
+        return DieselPump(env, spec, ledger, powertrain)
+    raise TypeError(f"unknown energy supply {spec!r}")

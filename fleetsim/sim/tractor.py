@@ -1,0 +1,171 @@
+"""The tractor process (SPEC §9, §10).
+
+Repeat until no work is left: (1) no open field-task → ``idle``; (2) the schedule forbids work → ``rest``;
+(3) the task is not workable → ``weather`` (one timeout to the next workable hour, or until the task changes);
+(4) drive to the field (``transport``); (5) work for the run limit of L2020 Eq. 14 (``field_work``); (6) drive
+back (``transport``); (7) queue and recharge, swap or refuel (``charge_queue``, ``charge``).
+The process only asks physics (precomputed per scenario) how long and how much, then yields one timeout.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import simpy
+
+from fleetsim.exceptions import PhysicsError
+from fleetsim.physics.road import RoadTrip
+from fleetsim.powertrain.base import Powertrain, Store
+from fleetsim.sim.ledger import Ledger
+
+#: A field run shorter than this is not started (a manned window too short to reach the field and work).
+MIN_RUN_H = 1e-9
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """``hours_per_day`` None: autonomous 24 h; else a manned window of that many hours per calendar day."""
+
+    hours_per_day: float | None = None
+
+
+class Tractor:
+    """One vehicle: its store, its process and its share of the ledger."""
+
+    def __init__(
+        self,
+        vehicle_id: int,
+        env: simpy.Environment,
+        *,
+        powertrain: Powertrain,
+        dispatcher,
+        supply,
+        ledger: Ledger,
+        trips: dict[int, RoadTrip],
+        schedule: Schedule,
+    ) -> None:
+        self.id = vehicle_id
+        self.env = env
+        self.powertrain = powertrain
+        self.dispatcher = dispatcher
+        self.supply = supply
+        self.ledger = ledger
+        self.trips = trips
+        self.schedule = schedule
+        self.store: Store = powertrain.full_store()
+        self.battery = None  # set by a battery-exchange supply
+        self.window_day = -1
+        self.window_end_h = -math.inf
+        self.process = env.process(self.run())
+
+    # ------------------------------------------------------------------ the schedule
+    def _manned_gate(self) -> float | None:
+        """Manned schedule: None if work may start now, else the time the vehicle rests until (next midnight)."""
+        now = self.env.now
+        day = math.floor(now / 24.0)
+        if self.window_day == day and now >= self.window_end_h:
+            return (day + 1) * 24.0
+        return None
+
+    def _open_window(self) -> None:
+        now = self.env.now
+        day = math.floor(now / 24.0)
+        if self.window_day != day:
+            self.window_day = day
+            assert self.schedule.hours_per_day is not None
+            self.window_end_h = min(now + self.schedule.hours_per_day, (day + 1) * 24.0)
+
+    # ------------------------------------------------------------------ the process
+    def run(self):
+        env, ledger, disp, vid = self.env, self.ledger, self.dispatcher, self.id
+        account = ledger.accounts[vid]
+        manned = self.schedule.hours_per_day is not None
+        while True:
+            task = disp.task_for(vid)
+            if task is None:
+                if disp.finished:
+                    return
+                ledger.set_state(vid, "idle", env.now)
+                yield disp.changed
+                continue
+            if manned:
+                rest_until = self._manned_gate()
+                if rest_until is not None:
+                    ledger.set_state(vid, "rest", env.now)
+                    yield env.timeout(rest_until - env.now)
+                    continue
+            t_ok = task.workability.next_workable_time_h(env.now)
+            if t_ok > env.now:
+                ledger.set_state(vid, "weather", env.now)
+                if math.isinf(t_ok):
+                    yield disp.changed
+                else:
+                    yield env.timeout(t_ok - env.now) | disp.changed
+                continue
+
+            op = task.op
+            trip = self.trips[task.defn.field_n]
+            capacity = self.powertrain.wheel_capacity_kwh(self.store, task.defn.operation)
+            run_h = (capacity - 2.0 * trip.wheel_energy_kwh) / op.field_power_kw  # L2020 Eq. 14
+            if run_h <= MIN_RUN_H:
+                raise PhysicsError(
+                    f"vehicle {vid} cannot work field {task.defn.field_n} ({trip.distance_km:g} km away): a full "
+                    f"store gives {capacity:.3f} kWh at the wheels, the round trip alone takes "
+                    f"{2 * trip.wheel_energy_kwh:.3f} kWh"
+                )
+            if manned:
+                self._open_window()
+                run_h = min(run_h, self._window_run_h(trip, op.field_power_kw, task.defn.operation))
+                if run_h <= MIN_RUN_H:
+                    ledger.set_state(vid, "rest", env.now)
+                    yield env.timeout(math.floor(env.now / 24.0) * 24.0 + 24.0 - env.now)
+                    continue
+
+            # (4) to the field
+            ledger.set_state(vid, "transport", env.now)
+            yield env.timeout(trip.time_h)
+            self._draw(trip.wheel_energy_kwh, None)
+            account.wheel_road_kwh += trip.wheel_energy_kwh
+            # (5) field work, unless the task was finished by the others meanwhile
+            if task.completed_h is None:
+                rate = op.work_rate_ha_per_h
+                ledger.set_state(vid, "field_work", env.now)
+                start = env.now
+                task.join(rate)
+                yield env.timeout(run_h) | task.done
+                task.leave(rate)
+                worked_h = env.now - start
+                wheel = op.field_power_kw * worked_h
+                self._draw(wheel, task.defn.operation)
+                ops = account.wheel_field_kwh
+                ops[task.defn.operation] = ops.get(task.defn.operation, 0.0) + wheel
+                account.field_area_ha += rate * worked_h
+                account.runs += 1
+                ledger.set_state(vid, "transport", env.now)
+            # (6) back to the farm
+            yield env.timeout(trip.time_h)
+            self._draw(trip.wheel_energy_kwh, None)
+            account.wheel_road_kwh += trip.wheel_energy_kwh
+            # (7) recharge, swap or refuel
+            yield from self.supply.replenish(self)
+
+    def _draw(self, wheel_kwh: float, operation: str | None) -> None:
+        self.store, draw = self.powertrain.draw(self.store, wheel_kwh, operation)
+        account = self.ledger.accounts[self.id]
+        account.battery_drawn_kwh += draw.battery_kwh
+        account.fuel_drawn_l += draw.fuel_l
+
+    def _window_run_h(self, trip: RoadTrip, field_power_kw: float, operation: str) -> float:
+        """The longest field run that brings the vehicle back and replenished when its window closes.
+
+        Replenishment time is linear in the energy used, so the bound solves
+        now + 2 t_trip + t_run + service(trips + P_field t_run) = window end for t_run.
+        """
+        now = self.env.now
+        full = self.powertrain.full_store()
+        after_trips, _ = self.powertrain.draw(full, 2.0 * trip.wheel_energy_kwh, None)
+        base = self.supply.service_time_h(after_trips)
+        after_hour, _ = self.powertrain.draw(after_trips, field_power_kw, operation)
+        per_hour = self.supply.service_time_h(after_hour) - base
+        return (self.window_end_h - now - 2.0 * trip.time_h - base) / (1.0 + per_hour)
