@@ -8,6 +8,7 @@ Both are pure functions of frozen specs, cached in-process (a worker reuses them
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -85,19 +86,34 @@ def _criterion(c: str) -> str | float:
         return c
 
 
-def field_operations(farm: FarmSpec, vehicle: VehicleSpec) -> dict[str, FieldOperation]:
-    """Every operation of the farm matched to the vehicle (SPEC §5); cached on the specs' JSON."""
-    key = (farm.model_dump_json(), vehicle.power_kw, vehicle.mass_kg)
+def field_operations(
+    farm: FarmSpec, vehicle: VehicleSpec, draft_factors: Mapping[str, float] | None = None
+) -> dict[str, FieldOperation]:
+    """Every operation of the farm matched to the vehicle (SPEC §5); cached on the specs' JSON.
+
+    ``draft_factors`` multiplies each operation's implement draft on top of the farm's ``draft_correction`` (the
+    Monte Carlo draft spread of SPEC §5: one factor per operation and scenario-year).
+    """
+    factors = tuple(sorted((draft_factors or {}).items()))
+    key = (farm.model_dump_json(), vehicle.power_kw, vehicle.mass_kg, factors)
     if key not in _OPS_CACHE:
-        _OPS_CACHE[key] = _field_operations(farm, vehicle)
+        if len(_OPS_CACHE) > 4096:
+            _OPS_CACHE.clear()
+        _OPS_CACHE[key] = _field_operations(farm, vehicle, dict(factors))
     return _OPS_CACHE[key]
+
+
+def draft_spread_factors(farm: FarmSpec, rng) -> dict[str, float]:
+    """One draft factor per operation, uniform within the implement's ASAE range ±r % (SPEC §5)."""
+    implements = _implements(str(implements_path(farm)))
+    return {op: float(1.0 + rng.uniform(-1.0, 1.0) * (implements[op].draft_range_pct or 0.0) / 100.0) for op in sorted(farm.operations())}
 
 
 _OPS_CACHE: dict[tuple, dict[str, FieldOperation]] = {}
 _TRIPS_CACHE: dict[tuple, dict[int, RoadTrip]] = {}
 
 
-def _field_operations(farm: FarmSpec, vehicle: VehicleSpec) -> dict[str, FieldOperation]:
+def _field_operations(farm: FarmSpec, vehicle: VehicleSpec, draft_factors: dict[str, float]) -> dict[str, FieldOperation]:
     implements = _implements(str(implements_path(farm)))
     fc, road = farm.field_constants, farm.road
     out: dict[str, FieldOperation] = {}
@@ -112,7 +128,7 @@ def _field_operations(farm: FarmSpec, vehicle: VehicleSpec) -> dict[str, FieldOp
             mass_kg=vehicle.mass_kg,
             width_rule=farm.width_rule,
             soil_factor=soil_texture_factor(farm.soil),
-            draft_correction=farm.draft_correction,
+            draft_correction=farm.draft_correction * draft_factors.get(op, 1.0),
             speed_kmh=fc.field_speed_kmh,
             field_efficiency=fc.field_efficiency,
             rolling_resistance=fc.rolling_resistance,

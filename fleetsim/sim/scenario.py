@@ -9,6 +9,7 @@ tidy records.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -72,15 +73,26 @@ def season_end_h(farm: FarmSpec, season: WeatherSeason) -> float:
     return min(end, farm.season_end_h) if farm.season_end_h is not None else end
 
 
-def run_scenario_year(farm: FarmSpec, system: SystemSpec, season: WeatherSeason, *, soil: SeasonSoil | None = None) -> ScenarioResult:
-    """Simulate ``system`` on ``farm`` through ``season`` and return its records (SPEC §11)."""
+def run_scenario_year(
+    farm: FarmSpec,
+    system: SystemSpec,
+    season: WeatherSeason,
+    *,
+    soil: SeasonSoil | None = None,
+    draft_factors: Mapping[str, float] | None = None,
+) -> ScenarioResult:
+    """Simulate ``system`` on ``farm`` through ``season`` and return its records (SPEC §11).
+
+    ``soil``: the season's precomputed workability (computed and cached when None); ``draft_factors``: per-operation
+    draft multipliers of a Monte Carlo replicate (:func:`fleetsim.sim.prepare.draft_spread_factors`).
+    """
     soil = soil if soil is not None else season_soil(farm, season)
     vehicle = system.vehicles
     n = vehicle.count
     ledger = Ledger(n)
     env = FleetEnv(ledger)
     powertrain = make_powertrain(vehicle)
-    ops = field_operations(farm, vehicle)
+    ops = field_operations(farm, vehicle, draft_factors)
     trips = road_trips(farm, vehicle)
 
     tasks: list[FieldTask] = []

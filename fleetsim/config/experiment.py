@@ -1,0 +1,226 @@
+"""Experiment files (SPEC §13): a farm, a weather dataset, seasons, systems, an optional sweep, replicates, seed.
+
+Everything is validated before anything runs: unknown keys, wrong types, out-of-range values and broken
+references (farm file, weather folder, sweep paths, system names) raise a :class:`ConfigError` naming the file, the
+field path, the value and what is allowed.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import Field, field_validator, model_validator
+
+from fleetsim.config.load import read_yaml, validate
+from fleetsim.config.schema import FarmSpec, Spec, SystemSpec
+from fleetsim.exceptions import ConfigError
+from fleetsim.paths import REPO_ROOT
+
+
+class SweepParameter(Spec):
+    """One swept config path: its values, and optionally the systems it applies to (default: all)."""
+
+    values: tuple[Any, ...] = Field(min_length=1)
+    systems: tuple[str, ...] | None = None
+
+
+class SweepSpec(Spec):
+    """``factorial``: every combination; ``one_at_a_time``: each parameter alone from the base case."""
+
+    mode: Literal["factorial", "one_at_a_time"] = "factorial"
+    parameters: dict[str, SweepParameter]
+
+    @field_validator("parameters", mode="before")
+    @classmethod
+    def _lists(cls, v: Any) -> Any:
+        if isinstance(v, dict):
+            return {k: ({"values": x} if isinstance(x, list | tuple) else x) for k, x in v.items()}
+        return v
+
+
+class ExperimentSpec(Spec):
+    """An experiment file (``experiments/*.yaml``)."""
+
+    name: str
+    description: str = ""
+    kind: Literal["fleet"] = "fleet"
+    farm: str
+    weather: str = "weather/uppsala"
+    seasons: Literal["all"] | Annotated[int, Field(ge=1, le=100000)] | str | tuple[str | int, ...] = "all"
+    replicates: Annotated[int, Field(ge=1, le=10000)] = 1
+    seed: Annotated[int, Field(ge=0)] = 20200317
+    draft_spread: bool = False
+    out: str | None = None
+    systems: tuple[SystemSpec, ...] = Field(min_length=1)
+    sweep: SweepSpec | None = None
+
+    @model_validator(mode="after")
+    def _names(self) -> ExperimentSpec:
+        names = [s.name for s in self.systems]
+        if len(set(names)) != len(names):
+            raise ValueError(f"system names must be unique, got {names}")
+        if self.sweep is not None:
+            for path, p in self.sweep.parameters.items():
+                for s in p.systems or ():
+                    if s not in names:
+                        raise ValueError(f"sweep parameter {path!r} names system {s!r}, not one of {names}")
+        return self
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """A validated experiment with its resolved farm and paths."""
+
+    spec: ExperimentSpec
+    path: Path
+    farm: FarmSpec
+    farm_path: Path
+    weather_path: Path
+
+    @property
+    def name(self) -> str:
+        return self.spec.name
+
+    def out_dir(self, override: str | Path | None = None) -> Path:
+        if override is not None:
+            return Path(override)
+        if self.spec.out is not None:
+            return resolve_path(self.spec.out, self.path, must_exist=False)
+        return Path("results") / self.spec.name
+
+
+def resolve_path(value: str, relative_to: Path, must_exist: bool = True) -> Path:
+    """A path in an experiment file: absolute, relative to the working folder, to the file, or to the repository."""
+    p = Path(value)
+    if p.is_absolute():
+        return p
+    for base in (Path.cwd(), relative_to.parent, REPO_ROOT):
+        if (base / p).exists():
+            return base / p
+    return p if not must_exist else REPO_ROOT / p
+
+
+def load_experiment(path: str | Path, *, weather_override: str | Path | None = None) -> Experiment:
+    """Read, validate and resolve an experiment file; raises :class:`ConfigError` before anything runs."""
+    from fleetsim.config.load import load_farm
+
+    path = Path(path)
+    data = read_yaml(path)
+    kind = data.get("kind", "fleet")
+    if kind != "fleet":
+        raise ConfigError(path, "kind", kind, "this loader reads fleet experiments ('kind: fleet')")
+    spec = validate(ExperimentSpec, data, path)
+    farm_path = resolve_path(spec.farm, path)
+    if not farm_path.is_file():
+        raise ConfigError(path, "farm", spec.farm, f"farm file not found (looked for {farm_path})")
+    farm = load_farm(farm_path)
+    weather = Path(weather_override) if weather_override is not None else resolve_path(spec.weather, path)
+    if not weather.is_dir():
+        field = "--weather" if weather_override is not None else "weather"
+        raise ConfigError(path, field, str(weather_override or spec.weather), "weather dataset folder not found")
+    exp = Experiment(spec=spec, path=path, farm=farm, farm_path=farm_path, weather_path=weather)
+    # Every sweep point must build valid specs: check them all now, before anything runs.
+    for _ in expand_points(exp):
+        pass
+    return exp
+
+
+# --------------------------------------------------------------------------- sweeps
+@dataclass(frozen=True)
+class SweepPoint:
+    """One system at one sweep point: its index, the swept values and the resolved specs."""
+
+    system_index: int
+    point_index: int
+    values: tuple[tuple[str, Any], ...]
+    system: SystemSpec
+    farm: FarmSpec
+
+    @property
+    def system_name(self) -> str:
+        return self.system.name
+
+
+def _set_path(data: dict[str, Any], parts: list[str], value: Any, full: str) -> None:
+    cur: Any = data
+    for i, part in enumerate(parts[:-1]):
+        if not isinstance(cur, dict) or part not in cur or cur[part] is None:
+            raise KeyError(full)
+        cur = cur[part]
+    if not isinstance(cur, dict) or parts[-1] not in cur:
+        raise KeyError(full)
+    cur[parts[-1]] = value
+
+
+def apply_overrides(farm: FarmSpec, system: SystemSpec, values: tuple[tuple[str, Any], ...], file: Any) -> tuple[FarmSpec, SystemSpec]:
+    """Apply swept values. ``farm.fields.X`` sets X on every field (e.g. ``farm.fields.distance_km``: D_F);
+    ``farm.X`` a farm setting; anything else is a path in the system (``vehicles.count``)."""
+    if not values:
+        return farm, system
+    fdata = farm.model_dump(mode="python")
+    sdata = system.model_dump(mode="python", exclude_none=False)
+    for path, value in values:
+        parts = path.split(".")
+        try:
+            if parts[0] == "farm":
+                if len(parts) == 3 and parts[1] == "fields":
+                    if parts[2] not in fdata["fields"][0]:
+                        raise KeyError(path)
+                    for f in fdata["fields"]:
+                        f[parts[2]] = value
+                else:
+                    _set_path(fdata, parts[1:], value, path)
+            else:
+                _set_path(sdata, parts, value, path)
+        except KeyError:
+            raise ConfigError(file, f"sweep.parameters.{path}", value, f"not a config path of system {system.name!r}") from None
+    new_farm = validate(FarmSpec, fdata, file, prefix=f"sweep → farm") if any(p.startswith("farm.") for p, _ in values) else farm
+    new_system = validate(SystemSpec, sdata, file, prefix=f"sweep → systems[{system.name}]")
+    return new_farm, new_system
+
+
+def _has_path(system: SystemSpec, path: str) -> bool:
+    if path.startswith("farm."):
+        return True
+    cur: Any = system
+    for part in path.split("."):
+        if not hasattr(cur, part) or getattr(cur, part) is None:
+            return False
+        cur = getattr(cur, part)
+    return True
+
+
+def expand_points(exp: Experiment) -> list[SweepPoint]:
+    """Systems × sweep points (SPEC §13): factorial products or one-at-a-time variations of the base case.
+
+    A parameter applies to the systems it names, or to every system that has the path (a BES-only field such as
+    ``energy_supply.additional_batteries`` is not swept on CC or diesel systems).
+    """
+    points: list[SweepPoint] = []
+    sweep = exp.spec.sweep
+    for si, system in enumerate(exp.spec.systems):
+        if sweep is None:
+            combos: list[tuple[tuple[str, Any], ...]] = [()]
+        else:
+            params = [
+                (path, p.values)
+                for path, p in sweep.parameters.items()
+                if (p.systems is None and _has_path(system, path)) or (p.systems is not None and system.name in p.systems)
+            ]
+            if not params:
+                combos = [()]
+            elif sweep.mode == "factorial":
+                combos = [tuple(zip([p for p, _ in params], vals)) for vals in itertools.product(*[v for _, v in params])]
+            else:
+                combos = [((path, v),) for path, vals in params for v in vals]
+        for pi, combo in enumerate(combos):
+            farm, sys_ = apply_overrides(exp.farm, system, combo, exp.path)
+            points.append(SweepPoint(si, pi, combo, sys_, farm))
+    return points
+
+
+def swept_paths(exp: Experiment) -> list[str]:
+    return list(exp.spec.sweep.parameters) if exp.spec.sweep is not None else []
