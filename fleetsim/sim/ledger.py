@@ -39,6 +39,7 @@ class Ledger:
         self.n_vehicles = n_vehicles
         self.records: list[tuple[int, int, float]] = []
         self.current: list[int] = [-1] * n_vehicles
+        self._last: list[int] = [-1] * n_vehicles  # index of each vehicle's last record
         self.accounts = [VehicleAccount() for _ in range(n_vehicles)]
         # energy put back into stores
         self.grid_kwh = 0.0
@@ -54,6 +55,12 @@ class Ledger:
         idx = STATE_INDEX[state]
         if self.current[vehicle] != idx:
             self.current[vehicle] = idx
+            last = self._last[vehicle]
+            if last >= 0 and self.records[last][2] == t_h:
+                # the previous state lasted no time: the new state replaces it
+                self.records[last] = (vehicle, idx, t_h)
+                return
+            self._last[vehicle] = len(self.records)
             self.records.append((vehicle, idx, t_h))
 
     # ------------------------------------------------------------------ queue

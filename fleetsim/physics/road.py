@@ -1,0 +1,232 @@
+"""Road transport between the farm and a field: speed profile, trip time and wheel energy (SPEC §6, L2020 §2.5).
+
+One trip (one way) is a trapezoidal speed profile: accelerate 0 → cruise speed in ``accel_time_h`` (1 min),
+cruise, decelerate to 0 in the same time. A trip shorter than the two ramps (0.583 km at 35 km/h) has a
+symmetric triangular profile with the same acceleration. Forces (Eq. 4–8): rolling resistance C_rr m g, drag
+½ ρ v² C_D A, m a while accelerating, no gradient on the road (SPEC §16). Wheel energy is ∫ max(0, F) v dt:
+no recuperation. While decelerating at a the drive supplies max(0, F_rr + F_drag − m a) v; with the defaults
+F_rr = 3139 N exceeds m a = 519 N, so the vehicle coasts down against its resistances and the kinetic energy of
+the acceleration is spent there. Everything is in closed form and vectorised over distances.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from fleetsim.physics.fieldwork import KMH_PER_M_S, load_physics_defaults
+
+ArrayLike = npt.ArrayLike
+FloatOrArray = float | np.ndarray
+
+J_PER_KWH = 3.6e6
+S_PER_H = 3600.0
+
+
+def _out(x: np.ndarray | float) -> FloatOrArray:
+    arr = np.asarray(x, dtype=float)
+    return float(arr) if arr.ndim == 0 else arr
+
+
+def speed_profile(
+    distance_km: ArrayLike, cruise_speed_kmh: float = 35.0, accel_time_h: float = 1.0 / 60.0
+) -> tuple[FloatOrArray, FloatOrArray, FloatOrArray]:
+    """Peak speed, duration of each ramp and cruise time of a one-way trip (SPEC §6).
+
+    Acceleration a = cruise speed / accel time. Both ramps together cover cruise × accel time (0.583 km at
+    35 km/h, 1 min). Shorter trips: peak = √(a D), ramp time = peak / a, no cruise.
+
+    Parameters
+    ----------
+    distance_km : trip distance D [km], ≥ 0
+    cruise_speed_kmh : cruise speed [km/h]
+    accel_time_h : time from 0 to the cruise speed [h]
+
+    Returns
+    -------
+    (peak_speed_kmh [km/h], ramp_time_h [h] each of acceleration and deceleration, cruise_time_h [h])
+    """
+    d = np.asarray(distance_km, dtype=float)
+    if np.any(d < 0) or np.any(~np.isfinite(d)):
+        raise ValueError("distance_km must be finite and ≥ 0")
+    accel_kmh_per_h = cruise_speed_kmh / accel_time_h
+    ramps_km = cruise_speed_kmh * accel_time_h  # ½ v t for each of the two ramps
+    long_trip = d >= ramps_km
+    peak = np.where(long_trip, cruise_speed_kmh, np.sqrt(accel_kmh_per_h * d))
+    ramp_time = peak / accel_kmh_per_h
+    cruise_time = np.where(long_trip, (d - ramps_km) / cruise_speed_kmh, 0.0)
+    return _out(peak), _out(ramp_time), _out(cruise_time)
+
+
+def trip_time_h(
+    distance_km: ArrayLike, cruise_speed_kmh: float = 35.0, accel_time_h: float = 1.0 / 60.0
+) -> FloatOrArray:
+    """Duration of a one-way road trip [h] (SPEC §6, L2020 §2.5.1).
+
+    T = (D − v_c t_a)/v_c + 2 t_a for D ≥ v_c t_a (0.583 km), else 2 √(D / a), a = v_c / t_a.
+
+    Parameters
+    ----------
+    distance_km : trip distance D [km]
+    cruise_speed_kmh : cruise speed v_c [km/h]
+    accel_time_h : acceleration (and deceleration) time t_a [h]
+    """
+    _, ramp, cruise = speed_profile(distance_km, cruise_speed_kmh, accel_time_h)
+    return _out(2.0 * np.asarray(ramp) + np.asarray(cruise))
+
+
+def average_road_speed_kmh(
+    distance_km: ArrayLike, cruise_speed_kmh: float = 35.0, accel_time_h: float = 1.0 / 60.0
+) -> FloatOrArray:
+    """Average road speed S_road = D / T [km/h] (L2020 Table A.1: 22.1 km/h at 1 km, 33.1 km/h at 10 km).
+
+    Tends to 0 as D → 0 (S_road = √(a D)/2 on the triangular profile); 0 is returned at D = 0.
+
+    Parameters
+    ----------
+    distance_km : trip distance D [km]
+    cruise_speed_kmh : cruise speed [km/h]
+    accel_time_h : acceleration time [h]
+    """
+    d = np.asarray(distance_km, dtype=float)
+    t = np.asarray(trip_time_h(d, cruise_speed_kmh, accel_time_h))
+    return _out(np.where(d > 0, d / np.where(t > 0, t, 1.0), 0.0))
+
+
+def trip_wheel_energy_kwh(
+    distance_km: ArrayLike,
+    mass_kg: ArrayLike = 3200.0,
+    *,
+    cruise_speed_kmh: float = 35.0,
+    accel_time_h: float = 1.0 / 60.0,
+    rolling_resistance: float = 0.1,
+    drag_coefficient: float = 0.9,
+    frontal_area_m2: float = 2.0,
+    air_density_kg_m3: float = 1.225,
+    g_m_s2: float = 9.81,
+) -> FloatOrArray:
+    """Energy at the wheels of a one-way road trip, E_road = ∫ max(0, F_road) v dt [kWh] (L2020 Eq. 4–8).
+
+    With F_rr = C_rr m g, k = ½ ρ C_D A, a = v_p / t_r, ramp distance d_r = ½ v_p t_r (v_p the peak speed):
+
+    - acceleration: F_rr d_r + ½ m v_p² + k v_p³ t_r / 4;
+    - cruise: (F_rr + k v_p²) d_cruise;
+    - deceleration: (1/a) [(F_rr − m a)(v_p² − v_lo²)/2 + k (v_p⁴ − v_lo⁴)/4], where the drive pushes only
+      while F_rr + k v² − m a > 0, i.e. above v_lo = √(max(0, m a − F_rr)/k); below v_lo the vehicle brakes,
+      with no recuperation. With the defaults v_lo = 0 and the deceleration returns the ½ m v_p² of the acceleration.
+
+    Gradient is 0 on the road (SPEC §16).
+
+    Parameters
+    ----------
+    distance_km : trip distance D [km]
+    mass_kg : vehicle mass m [kg]
+    cruise_speed_kmh : cruise speed [km/h]
+    accel_time_h : acceleration time from 0 to cruise [h]
+    rolling_resistance : C_rr on the road [-]
+    drag_coefficient : C_D [-]
+    frontal_area_m2 : A [m^2]
+    air_density_kg_m3 : ρ_air [kg/m^3]
+    g_m_s2 : gravitational acceleration [m/s^2]
+
+    Returns
+    -------
+    E_road [kWh]; 0.8925 kWh for 1 km at 3200 kg with the defaults.
+    """
+    d_km, m = np.broadcast_arrays(np.asarray(distance_km, dtype=float), np.asarray(mass_kg, dtype=float))
+    peak_kmh, ramp_h, cruise_h = (np.asarray(x) for x in speed_profile(d_km, cruise_speed_kmh, accel_time_h))
+    v_p = peak_kmh / KMH_PER_M_S  # [m/s]
+    t_r = ramp_h * S_PER_H  # [s]
+    a = (cruise_speed_kmh / KMH_PER_M_S) / (accel_time_h * S_PER_H)  # [m/s^2], the same on every profile
+    f_rr = rolling_resistance * m * g_m_s2
+    k = 0.5 * air_density_kg_m3 * drag_coefficient * frontal_area_m2
+    ramp_m = 0.5 * v_p * t_r
+    cruise_m = v_p * cruise_h * S_PER_H
+
+    accel_j = f_rr * ramp_m + 0.5 * m * v_p**2 + k * v_p**3 * t_r / 4.0
+    cruise_j = (f_rr + k * v_p**2) * cruise_m
+
+    # Below v_lo (k v_lo² = m a − F_rr) the resistances alone decelerate faster than a: the vehicle brakes.
+    braking_force = np.maximum(m * a - f_rr, 0.0)
+    brakes_throughout = (braking_force > 0) & (braking_force >= k * v_p**2)
+    v_lo_sq = np.divide(braking_force, k if k > 0 else 1.0, out=np.zeros(np.shape(v_p)),
+                        where=~brakes_throughout)
+    v_lo_sq = np.where(brakes_throughout, v_p**2, v_lo_sq)
+    decel_j = ((f_rr - m * a) * (v_p**2 - v_lo_sq) / 2.0 + k * (v_p**4 - v_lo_sq**2) / 4.0) / a
+
+    return _out((accel_j + cruise_j + decel_j) / J_PER_KWH)
+
+
+@dataclass(frozen=True)
+class RoadTrip:
+    """One one-way road trip farm ↔ field (SPEC §6).
+
+    Attributes
+    ----------
+    distance_km : distance [km]
+    time_h : duration [h]
+    wheel_energy_kwh : energy at the wheels [kWh]
+    """
+
+    distance_km: float
+    time_h: float
+    wheel_energy_kwh: float
+
+    @property
+    def average_speed_kmh(self) -> float:
+        """S_road = distance / time [km/h] (0 for a zero-length trip)."""
+        return self.distance_km / self.time_h if self.time_h > 0 else 0.0
+
+
+def road_trip(
+    distance_km: float,
+    mass_kg: float = 3200.0,
+    *,
+    cruise_speed_kmh: float = 35.0,
+    accel_time_h: float = 1.0 / 60.0,
+    rolling_resistance: float = 0.1,
+    drag_coefficient: float = 0.9,
+    frontal_area_m2: float = 2.0,
+    air_density_kg_m3: float = 1.225,
+    g_m_s2: float = 9.81,
+) -> RoadTrip:
+    """Time and wheel energy of one one-way trip as a :class:`RoadTrip`; arguments as :func:`trip_wheel_energy_kwh`."""
+    energy = trip_wheel_energy_kwh(
+        distance_km,
+        mass_kg,
+        cruise_speed_kmh=cruise_speed_kmh,
+        accel_time_h=accel_time_h,
+        rolling_resistance=rolling_resistance,
+        drag_coefficient=drag_coefficient,
+        frontal_area_m2=frontal_area_m2,
+        air_density_kg_m3=air_density_kg_m3,
+        g_m_s2=g_m_s2,
+    )
+    return RoadTrip(
+        distance_km=float(distance_km),
+        time_h=float(trip_time_h(distance_km, cruise_speed_kmh, accel_time_h)),
+        wheel_energy_kwh=float(energy),
+    )
+
+
+def road_constants(defaults: Mapping[str, Any] | None = None) -> dict[str, float]:
+    """Keywords of :func:`trip_wheel_energy_kwh` / :func:`road_trip` from data/physics_defaults.yaml.
+
+    ``accel_time_min`` becomes ``accel_time_h``; ``road_gradient_deg`` must be 0 (the road model has none).
+    """
+    d = defaults if defaults is not None else load_physics_defaults()
+    if float(d.get("road_gradient_deg", 0.0)) != 0.0:
+        raise ValueError("road_gradient_deg: the road model has no gradient (SPEC §16); only 0 is supported")
+    return {
+        "cruise_speed_kmh": float(d["road_cruise_speed_kmh"]),
+        "accel_time_h": float(d["accel_time_min"]) / 60.0,
+        "rolling_resistance": float(d["rolling_resistance_road"]),
+        "drag_coefficient": float(d["drag_coefficient"]),
+        "frontal_area_m2": float(d["frontal_area_m2"]),
+        "air_density_kg_m3": float(d["air_density_kg_m3"]),
+        "g_m_s2": float(d["g_m_s2"]),
+    }
