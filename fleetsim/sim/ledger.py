@@ -89,7 +89,8 @@ class Ledger:
         end[:-1] = start[1:]
         last = np.r_[veh[1:] != veh[:-1], True]
         end[last] = self.end_h
-        return veh, rec[:, 1].astype(int), start, end
+        keep = end > start  # a state entered at the very end of the run lasted no time
+        return veh[keep], rec[keep, 1].astype(int), start[keep], end[keep]
 
     def state_hours(self) -> np.ndarray:
         """Hours per vehicle (rows) and state (columns, in :data:`STATES` order)."""

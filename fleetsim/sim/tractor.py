@@ -84,9 +84,9 @@ class Tractor:
         while True:
             task = disp.task_for(vid)
             if task is None:
+                ledger.set_state(vid, "idle", env.now)
                 if disp.finished:
                     return
-                ledger.set_state(vid, "idle", env.now)
                 yield disp.changed
                 continue
             if manned:

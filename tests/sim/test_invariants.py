@@ -1,0 +1,84 @@
+"""Hypothesis: random small farms, fleets, supplies, schedules and weather never break an invariant.
+
+run_scenario_year checks its invariants itself and raises InvariantError; here we also re-derive a few from the
+records so that the check itself is checked.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from fleetsim.sim.ledger import STATES
+from fleetsim.sim.scenario import run_scenario_year
+from fleetsim.weather.dataset import WeatherSeason
+
+from .conftest import soil_from_mask, system, tiny_farm
+
+N_HOURS = 24 * 60
+
+OPS = ("harrow", "sow", "roll", "spray", "fertilise", "cultivate", "plough")
+
+
+@st.composite
+def scenarios(draw):
+    n_fields = draw(st.integers(1, 3))
+    fields = tuple((i + 1, draw(st.floats(0.2, 8.0)), draw(st.floats(0.3, 4.0))) for i in range(n_fields))
+    n_slots = draw(st.integers(1, 3))
+    slots = tuple(("spring", draw(st.sampled_from(OPS))) for _ in range(n_slots))
+    kind = draw(st.sampled_from(("conductive", "battery_exchange", "pump")))
+    count = draw(st.integers(1, 3))
+    if kind == "pump":
+        sysd = {"name": "S", "vehicles": {"count": count, "powertrain": "diesel"}, "energy_supply": {"kind": "pump"}}
+    else:
+        supply = {"kind": kind, "chargers": draw(st.integers(1, 2)), "charger_power_kw": draw(st.sampled_from((10, 25, 50, 100)))}
+        if kind == "battery_exchange":
+            supply["spare_batteries"] = draw(st.integers(0, 3))
+            supply["swap_stations"] = draw(st.sampled_from(("unlimited", 1)))
+        sysd = {"name": "S", "vehicles": {"count": count, "battery": {"rated_kwh": draw(st.sampled_from((25, 50, 100)))}},
+                "energy_supply": supply}
+    if draw(st.booleans()):
+        sysd["schedule"] = {"kind": "manned", "hours_per_day": draw(st.sampled_from((6, 10, 16)))}
+    # weather: blocks of 6 h workable or not
+    blocks = draw(st.lists(st.booleans(), min_size=N_HOURS // 6, max_size=N_HOURS // 6))
+    mask = np.repeat(np.array(blocks, dtype=bool), 6)
+    return fields, slots, sysd, mask
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(scenarios())
+def test_random_scenarios_keep_their_invariants(case):
+    fields, slots, sysd, mask = case
+    farm = tiny_farm(fields=fields, slots=slots)
+    season = WeatherSeason("h", 2001, "03-16", np.zeros(N_HOURS), np.full(12, 8.0), np.full(12, 0.5), 30.0)
+    # spare_batteries 0 with one vehicle is a valid (if slow) system: the vehicle waits for its own battery
+    res = run_scenario_year(farm, system(sysd), season, soil=soil_from_mask(mask))
+    run = res.run
+    required = sum(a for _, a, _ in fields) * len(slots)
+    assert run["unfinished_ha"] <= required + 1e-9
+    worked = sum(v["field_area_ha"] for v in res.vehicles)
+    assert abs(worked + run["unfinished_ha"] - required) < 1e-6 * required
+    hours = np.array([[v[f"{s}_h"] for s in STATES] for v in res.vehicles])
+    assert np.allclose(hours.sum(axis=1), run["simulated_h"], rtol=0, atol=1e-6)
+    assert np.all(hours >= -1e-12)
+    if run["complete"]:
+        assert run["t_d_days"] * 24 <= run["simulated_h"] + 1e-9
+        assert run["unfinished_ha"] == 0.0
+    # states never overlap per vehicle: intervals are contiguous
+    s = res.states
+    for v in range(len(res.vehicles)):
+        sel = s["vehicle"] == v
+        assert np.allclose(s["end_h"][sel][:-1], s["start_h"][sel][1:])
+    if sysd.get("schedule", {}).get("kind") == "manned":
+        # driving and field work of a calendar day lie within h hours of that day's first departure and before
+        # midnight (queueing for a busy charger may run past the window; nothing else does)
+        h = sysd["schedule"]["hours_per_day"]
+        moving = np.isin(s["state"], ["transport", "field_work"])
+        for v in range(len(res.vehicles)):
+            sel = moving & (s["vehicle"] == v)
+            starts, ends = s["start_h"][sel], s["end_h"][sel]
+            day = np.floor(starts / 24 + 1e-12).astype(int)
+            for d in np.unique(day):
+                first = starts[day == d].min()
+                assert ends[day == d].max() <= min(first + h, (d + 1) * 24) + 1e-6
