@@ -8,6 +8,7 @@ replenishment of a vehicle with that store would take without queueing, for the 
 
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass
 
 import simpy
@@ -19,26 +20,57 @@ from fleetsim.powertrain.base import Powertrain, Store
 from fleetsim.sim.ledger import Ledger
 
 
-class ChargerBank:
-    """N_C chargers: a FIFO ``simpy.Resource`` plus a slot table proving no charger serves two users."""
+class FifoPool:
+    """A first-come-first-served pool of identical units (chargers, pumps, full batteries).
+
+    ``acquire()`` returns a unit at once when one is free (no SimPy event is spent), or an event that a later
+    ``release`` triggers with the unit — the same FIFO discipline as ``simpy.Resource``/``simpy.Store`` with less
+    overhead on the DES's hottest path.
+    """
+
+    __slots__ = ("env", "free", "waiting")
+
+    def __init__(self, env: simpy.Environment, units) -> None:
+        self.env = env
+        self.free = deque(units)
+        self.waiting: deque[simpy.Event] = deque()
+
+    def acquire(self):
+        if self.free and not self.waiting:
+            return self.free.popleft()
+        ev = self.env.event()
+        self.waiting.append(ev)
+        return ev
+
+    def release(self, unit) -> None:
+        if self.waiting:
+            self.waiting.popleft().succeed(unit)
+        else:
+            self.free.append(unit)
+
+
+class ChargerBank(FifoPool):
+    """N_C chargers, FIFO, with a slot table proving that no charger serves two users at once."""
+
+    __slots__ = ("busy", "sessions")
 
     def __init__(self, env: simpy.Environment, n: int) -> None:
-        self.resource = simpy.Resource(env, capacity=n)
+        super().__init__(env, range(n))
         self.busy = [False] * n
         self.sessions = 0
 
-    def take(self) -> int:
-        for i, b in enumerate(self.busy):
-            if not b:
-                self.busy[i] = True
-                self.sessions += 1
-                return i
-        raise InvariantError(f"a charger was granted while all {len(self.busy)} chargers were busy")
+    def take(self, slot: int) -> int:
+        if self.busy[slot]:
+            raise InvariantError(f"charger {slot} was granted while serving another user")
+        self.busy[slot] = True
+        self.sessions += 1
+        return slot
 
-    def free(self, slot: int) -> None:
+    def give_back(self, slot: int) -> None:
         if not self.busy[slot]:
             raise InvariantError(f"charger {slot} released while idle")
         self.busy[slot] = False
+        self.release(slot)
 
 
 class _Queueing:
@@ -47,16 +79,16 @@ class _Queueing:
     env: simpy.Environment
     ledger: Ledger
 
-    def _wait(self, vehicle, event):
-        if event.triggered:
-            yield event
-            return event.value
+    def _wait(self, vehicle, got):
+        """``got`` is a unit (free at once) or an event to wait for; returns the unit."""
+        if not isinstance(got, simpy.Event):
+            return got
         t0 = self.env.now
         self.ledger.set_state(vehicle.id, "charge_queue", t0)
         self.ledger.enter_queue()
-        value = yield event
+        unit = yield got
         self.ledger.leave_queue(self.env.now - t0)
-        return value
+        return unit
 
 
 class ConductiveCharging(_Queueing):
@@ -77,9 +109,7 @@ class ConductiveCharging(_Queueing):
 
     def replenish(self, vehicle):
         env = self.env
-        req = self.chargers.resource.request()
-        yield from self._wait(vehicle, req)
-        slot = self.chargers.take()
+        slot = self.chargers.take((yield from self._wait(vehicle, self.chargers.acquire())))
         self.ledger.set_state(vehicle.id, "charge", env.now)
         need = self.full.battery_kwh - vehicle.store.battery_kwh
         yield env.timeout(need * self.h_per_kwh)
@@ -87,8 +117,7 @@ class ConductiveCharging(_Queueing):
         self.ledger.battery_charged_kwh += need
         self.ledger.grid_kwh += need * self.grid_per_kwh
         self.ledger.accounts[vehicle.id].charges += 1
-        self.chargers.free(slot)
-        self.chargers.resource.release(req)
+        self.chargers.give_back(slot)
 
     def initial_energy(self, n_vehicles: int) -> Store:
         return Store(battery_kwh=self.full.battery_kwh * n_vehicles)
@@ -97,8 +126,9 @@ class ConductiveCharging(_Queueing):
         return Store(battery_kwh=sum(v.store.battery_kwh for v in vehicles))
 
     def check(self, vehicles) -> None:
-        if any(self.chargers.busy) and self.chargers.resource.count == 0:
-            raise InvariantError("a charger is marked busy with no vehicle on it")
+        n_busy = sum(self.chargers.busy)
+        if n_busy + len(self.chargers.free) != len(self.chargers.busy):
+            raise InvariantError(f"charger count broken: {n_busy} busy + {len(self.chargers.free)} free ≠ {len(self.chargers.busy)}")
 
 
 @dataclass
@@ -120,10 +150,9 @@ class BatteryExchange(_Queueing):
         self.chargers = ChargerBank(env, spec.chargers)
         self.n_station = spec.station_batteries(n_vehicles)
         self.n_total = n_vehicles + self.n_station
-        self.store_full = simpy.Store(env)
-        self.store_full.items.extend(Battery(n_vehicles + i, self.full) for i in range(self.n_station))
+        self.store_full = FifoPool(env, (Battery(n_vehicles + i, self.full) for i in range(self.n_station)))
         self.charging: dict[int, Battery] = {}
-        self.stations = None if spec.swap_stations == "unlimited" else simpy.Resource(env, capacity=int(spec.swap_stations))
+        self.stations = None if spec.swap_stations == "unlimited" else FifoPool(env, range(int(spec.swap_stations)))
         self.swap_h = spec.swap_time_min / 60.0
         self.h_per_kwh = float(charge_time_h(1.0, spec.charger_power_kw, spec.charger_efficiency))
         self.grid_per_kwh = float(grid_energy_kwh(1.0, spec.charger_efficiency))
@@ -136,11 +165,10 @@ class BatteryExchange(_Queueing):
 
     def replenish(self, vehicle):
         env = self.env
-        station_req = None
+        station = None
         if self.stations is not None:
-            station_req = self.stations.request()
-            yield from self._wait(vehicle, station_req)
-        battery = yield from self._wait(vehicle, self.store_full.get())
+            station = yield from self._wait(vehicle, self.stations.acquire())
+        battery = yield from self._wait(vehicle, self.store_full.acquire())
         self.ledger.set_state(vehicle.id, "charge", env.now)
         yield env.timeout(self.swap_h)
         old = vehicle.battery
@@ -148,36 +176,47 @@ class BatteryExchange(_Queueing):
         vehicle.battery = battery
         vehicle.store = battery.store
         self.ledger.accounts[vehicle.id].swaps += 1
-        if station_req is not None:
-            self.stations.release(station_req)
+        if station is not None:
+            self.stations.release(station)
         self.charging[old.id] = old
-        env.process(self._recharge(old))
+        self._recharge(old)
 
-    def _recharge(self, battery: Battery):
-        env = self.env
-        with self.chargers.resource.request() as req:
-            yield req
-            slot = self.chargers.take()
-            need = self.full.battery_kwh - battery.store.battery_kwh
-            yield env.timeout(need * self.h_per_kwh)
-            battery.store = self.full
-            self.ledger.battery_charged_kwh += need
-            self.ledger.grid_kwh += need * self.grid_per_kwh
-            self.chargers.free(slot)
+    def _recharge(self, battery: Battery) -> None:
+        """Queue a depleted battery for a charger; charge it to θ_max; return it to the full store.
+
+        Driven by event callbacks rather than a process: a battery has no decisions to make.
+        """
+        got = self.chargers.acquire()
+        if isinstance(got, simpy.Event):
+            got.callbacks.append(lambda ev: self._charge_on(battery, ev.value))
+        else:
+            self._charge_on(battery, got)
+
+    def _charge_on(self, battery: Battery, slot: int) -> None:
+        self.chargers.take(slot)
+        need = self.full.battery_kwh - battery.store.battery_kwh
+        done = self.env.timeout(need * self.h_per_kwh)
+        done.callbacks.append(lambda _ev: self._charged(battery, slot, need))
+
+    def _charged(self, battery: Battery, slot: int, need: float) -> None:
+        battery.store = self.full
+        self.ledger.battery_charged_kwh += need
+        self.ledger.grid_kwh += need * self.grid_per_kwh
+        self.chargers.give_back(slot)
         del self.charging[battery.id]
-        self.store_full.put(battery)
+        self.store_full.release(battery)
 
     def initial_energy(self, n_vehicles: int) -> Store:
         return Store(battery_kwh=self.full.battery_kwh * self.n_total)
 
     def stored_energy(self, vehicles) -> Store:
         total = sum(v.store.battery_kwh for v in vehicles)
-        total += sum(b.store.battery_kwh for b in self.store_full.items)
+        total += sum(b.store.battery_kwh for b in self.store_full.free)
         total += sum(b.store.battery_kwh for b in self.charging.values())
         return Store(battery_kwh=total)
 
     def check(self, vehicles) -> None:
-        ids = [v.battery.id for v in vehicles] + [b.id for b in self.store_full.items] + list(self.charging)
+        ids = [v.battery.id for v in vehicles] + [b.id for b in self.store_full.free] + list(self.charging)
         if len(ids) != self.n_total or len(set(ids)) != self.n_total:
             raise InvariantError(
                 f"battery count not conserved: {len(ids)} batteries found ({len(set(ids))} distinct), "
@@ -201,17 +240,14 @@ class DieselPump(_Queueing):
 
     def replenish(self, vehicle):
         env = self.env
-        req = self.pumps.resource.request()
-        yield from self._wait(vehicle, req)
-        slot = self.pumps.take()
+        slot = self.pumps.take((yield from self._wait(vehicle, self.pumps.acquire())))
         self.ledger.set_state(vehicle.id, "charge", env.now)
         litres = self.full.fuel_l - vehicle.store.fuel_l
         yield env.timeout(litres * self.h_per_l)
         vehicle.store = self.full
         self.ledger.fuel_refuelled_l += litres
         self.ledger.accounts[vehicle.id].refuels += 1
-        self.pumps.free(slot)
-        self.pumps.resource.release(req)
+        self.pumps.give_back(slot)
 
     def initial_energy(self, n_vehicles: int) -> Store:
         return Store(fuel_l=self.full.fuel_l * n_vehicles)

@@ -1,8 +1,11 @@
 """Field-tasks: one operation on one field, worked by every vehicle on it at once (SPEC §3, §7).
 
 Progress is rate-based: the task's remaining area falls at the sum of the work rates of the vehicles on it. When a
-vehicle joins or leaves, the remaining area is brought up to date and the completion time is recomputed; a
-superseded completion timer is ignored (its version is stale), so nothing ticks.
+vehicle joins or leaves, the remaining area is brought up to date and the completion time is recomputed. Each
+worker tells when it will leave (its run limit), so a completion timer is only scheduled when the task would be
+done before the earliest planned leave — otherwise that leave recomputes it anyway; a superseded timer is ignored
+(its version is stale). At completion the vehicles still on the task are interrupted: they stop and go home.
+Nothing ticks.
 """
 
 from __future__ import annotations
@@ -48,7 +51,7 @@ class FieldTask:
         self.remaining_ha = defn.area_ha
         self.rate_ha_per_h = 0.0
         self.last_h = 0.0
-        self.workers = 0
+        self.workers: dict[object, float] = {}  # process → planned leave time [h]
         self.done = env.event()
         self.completed_h: float | None = None
         self.opened_h: float | None = None
@@ -61,22 +64,21 @@ class FieldTask:
             self.remaining_ha -= self.rate_ha_per_h * (now - self.last_h)
         self.last_h = now
 
-    def join(self, rate_ha_per_h: float) -> None:
-        """A vehicle starts working the task at ``rate_ha_per_h``."""
+    def join(self, rate_ha_per_h: float, leave_h: float, process) -> None:
+        """A vehicle (its ``process``) starts working the task at ``rate_ha_per_h`` until ``leave_h`` at the latest."""
         self._advance()
-        self.workers += 1
+        self.workers[process] = leave_h
         self.rate_ha_per_h += rate_ha_per_h
         self._reschedule()
 
-    def leave(self, rate_ha_per_h: float) -> None:
-        """A vehicle stops working the task (energy limit, end of its window, or the task is done)."""
+    def leave(self, rate_ha_per_h: float, process) -> None:
+        """A vehicle stops working the task (its run limit, or the task is done)."""
+        del self.workers[process]
         if self.completed_h is not None:
-            self.workers -= 1
             return
         self._advance()
-        self.workers -= 1
         self.rate_ha_per_h -= rate_ha_per_h
-        if self.workers == 0:
+        if not self.workers:
             self.rate_ha_per_h = 0.0
         self._reschedule()
 
@@ -86,7 +88,10 @@ class FieldTask:
             self._complete()
             return
         if self.rate_ha_per_h > 0:
-            timer = self.env.timeout(self.remaining_ha / self.rate_ha_per_h)
+            delay = self.remaining_ha / self.rate_ha_per_h
+            if self.env.now + delay >= min(self.workers.values()):
+                return  # a worker leaves first and reschedules then
+            timer = self.env.timeout(delay)
             version = self._version
             timer.callbacks.append(lambda _ev: self._timer(version))
 
@@ -101,6 +106,10 @@ class FieldTask:
         self.last_h = self.env.now
         self.completed_h = self.env.now
         self.done.succeed()
+        active = self.env.active_process
+        for process in self.workers:
+            if process is not active:
+                process.interrupt("task done")
         if self.on_complete is not None:
             self.on_complete(self)
 

@@ -132,9 +132,12 @@ class Tractor:
                 rate = op.work_rate_ha_per_h
                 ledger.set_state(vid, "field_work", env.now)
                 start = env.now
-                task.join(rate)
-                yield env.timeout(run_h) | task.done
-                task.leave(rate)
+                task.join(rate, start + run_h, self.process)
+                try:
+                    yield env.timeout(run_h)
+                except simpy.Interrupt:
+                    pass  # the field-task was completed by the fleet
+                task.leave(rate, self.process)
                 worked_h = env.now - start
                 wheel = op.field_power_kw * worked_h
                 self._draw(wheel, task.defn.operation)
