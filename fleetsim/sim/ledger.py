@@ -45,7 +45,7 @@ class Ledger:
         self.grid_kwh = 0.0
         self.battery_charged_kwh = 0.0
         self.fuel_refuelled_l = 0.0
-        # queueing: (vehicle, start, end) of every wait for energy
+        # queueing: the wait of every replenishment, and the number of vehicles waiting
         self.queue_waits: list[float] = []
         self.queue_length = 0
         self.queue_length_max = 0
@@ -69,8 +69,11 @@ class Ledger:
         if self.queue_length > self.queue_length_max:
             self.queue_length_max = self.queue_length
 
-    def leave_queue(self, waited_h: float) -> None:
+    def leave_queue(self) -> None:
         self.queue_length -= 1
+
+    def record_wait(self, waited_h: float) -> None:
+        """The wait of one replenishment (zero when served at once)."""
         self.queue_waits.append(waited_h)
 
     # ------------------------------------------------------------------ results

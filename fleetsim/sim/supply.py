@@ -87,7 +87,7 @@ class _Queueing:
         self.ledger.set_state(vehicle.id, "charge_queue", t0)
         self.ledger.enter_queue()
         unit = yield got
-        self.ledger.leave_queue(self.env.now - t0)
+        self.ledger.leave_queue()
         return unit
 
 
@@ -109,7 +109,9 @@ class ConductiveCharging(_Queueing):
 
     def replenish(self, vehicle):
         env = self.env
+        arrived = env.now
         slot = self.chargers.take((yield from self._wait(vehicle, self.chargers.acquire())))
+        self.ledger.record_wait(env.now - arrived)
         self.ledger.set_state(vehicle.id, "charge", env.now)
         need = self.full.battery_kwh - vehicle.store.battery_kwh
         yield env.timeout(need * self.h_per_kwh)
@@ -166,9 +168,11 @@ class BatteryExchange(_Queueing):
     def replenish(self, vehicle):
         env = self.env
         station = None
+        arrived = env.now
         if self.stations is not None:
             station = yield from self._wait(vehicle, self.stations.acquire())
         battery = yield from self._wait(vehicle, self.store_full.acquire())
+        self.ledger.record_wait(env.now - arrived)
         self.ledger.set_state(vehicle.id, "charge", env.now)
         yield env.timeout(self.swap_h)
         old = vehicle.battery
@@ -240,7 +244,9 @@ class DieselPump(_Queueing):
 
     def replenish(self, vehicle):
         env = self.env
+        arrived = env.now
         slot = self.pumps.take((yield from self._wait(vehicle, self.pumps.acquire())))
+        self.ledger.record_wait(env.now - arrived)
         self.ledger.set_state(vehicle.id, "charge", env.now)
         litres = self.full.fuel_l - vehicle.store.fuel_l
         yield env.timeout(litres * self.h_per_l)

@@ -83,5 +83,6 @@ def test_charger_queue_matches_erlang_c():
     # and the bookkeeping: every customer charged, never more than c at once (ChargerBank raises otherwise)
     assert supply.chargers.sessions == n
     assert abs(ledger.battery_charged_kwh - np.sum(needs)) < 1e-9 * np.sum(needs)
-    assert len(ledger.queue_waits) >= int((waited > 1e-9).sum())
-    assert np.isclose(np.sum(ledger.queue_waits), waited.sum(), rtol=1e-9)
+    # the ledger books every replenishment's wait, zero waits included
+    assert len(ledger.queue_waits) == n
+    assert np.allclose(ledger.queue_waits, waited, rtol=0, atol=1e-9)

@@ -113,7 +113,7 @@ def test_two_vehicles_share_the_task_and_queue_for_one_charger(always_workable, 
     ])
     assert res.run["t_d_days"] == pytest.approx(done / 24, **APPROX)
     assert res.run["queue_length_max"] == 1
-    waits = [CHARGE_FULL, t2 + CHARGE_FULL - (done + TAU)]
+    waits = [0.0, CHARGE_FULL, t2 + CHARGE_FULL - (done + TAU)]  # every charge, zero waits included
     assert res.run["queue_wait_h_mean"] == pytest.approx(np.mean(waits), **APPROX)
 
 
