@@ -1,0 +1,210 @@
+"""Benchmarks (SPEC §15): measured figures with stable names; never a pass/fail test.
+
+Figures (``fleetsim bench --json FILE`` writes them):
+
+- ``scenario_year_ms_median`` per system of the base case: wall time of the DES of one scenario-year, the season's
+  soil/workability precomputed (it is shared by every system of a season; its own time is
+  ``season_soil_ms_median``);
+- ``events_per_s``: SimPy events processed by the base-case DES per second, ``raw_simpy_timeouts_per_s``: bare
+  ``env.timeout`` throughput measured in the same process, and their ratio ``event_ratio``;
+- ``table3_wall_s``: wall time of the Table 3 factorial on all cores — measured in full with ``full=True``, else
+  on a stated sample of seasons and extrapolated (``table3_extrapolated``);
+- ``dp_cycle_s`` per SoC grid and ``sizing_wall_s`` for the series-hybrid DP and sizing;
+- ``peak_rss_mb``: peak resident memory of this process and its worker processes.
+"""
+
+from __future__ import annotations
+
+import logging
+import resource
+import statistics
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import simpy
+
+from fleetsim.paths import EXPERIMENTS_DIR
+
+log = logging.getLogger(__name__)
+
+#: The SPEC §15 targets on the 2-core reference machine, printed beside the figures.
+TARGETS = {
+    "scenario_year_ms_median": ("≤", 20.0),
+    "event_ratio": ("≥", 0.3),
+    "table3_wall_s": ("≤", 600.0),
+    "dp_cycle_s_0.01": ("≤", 0.5),
+    "sizing_wall_s": ("≤", 120.0),
+    "peak_rss_mb": ("≤", 1024.0),
+}
+
+
+def raw_simpy_timeouts_per_s(n_timeouts: int = 200_000, n_processes: int = 4) -> float:
+    """Throughput of bare ``yield env.timeout(1)`` loops in plain SimPy [events/s]."""
+    per = n_timeouts // n_processes
+
+    def loop(env: simpy.Environment):
+        for _ in range(per):
+            yield env.timeout(1.0)
+
+    env = simpy.Environment()
+    for _ in range(n_processes):
+        env.process(loop(env))
+    t0 = time.perf_counter()
+    env.run()
+    return per * n_processes / (time.perf_counter() - t0)
+
+
+def bench_base_case(n_seasons: int | None = 10, experiment: Path | None = None, weather: Path | None = None) -> dict[str, Any]:
+    """DES time per scenario-year per system and events per second on the base case."""
+    from fleetsim.config.experiment import expand_points, load_experiment
+    from fleetsim.sim.prepare import season_soil
+    from fleetsim.sim.scenario import run_scenario_year
+    from fleetsim.weather.dataset import WeatherDataset
+
+    exp = load_experiment(experiment or EXPERIMENTS_DIR / "uppsala_base.yaml", weather_override=weather)
+    seasons = WeatherDataset.load(exp.weather_path).select(exp.spec.seasons)
+    if n_seasons is not None:
+        seasons = seasons[:n_seasons]
+    points = expand_points(exp)
+    soil_ms = []
+    soils = []
+    for s in seasons:
+        t0 = time.perf_counter()
+        soils.append(season_soil(points[0].farm, s))
+        soil_ms.append((time.perf_counter() - t0) * 1e3)
+    per_system: dict[str, float] = {}
+    events = 0
+    des_s = 0.0
+    for p in points:
+        times = []
+        run_scenario_year(p.farm, p.system, seasons[0], soil=soils[0])  # warm the per-process caches
+        for s, soil in zip(seasons, soils):
+            t0 = time.perf_counter()
+            res = run_scenario_year(p.farm, p.system, s, soil=soil)
+            dt = time.perf_counter() - t0
+            times.append(dt)
+            events += res.events
+            des_s += dt
+        per_system[p.system.name] = statistics.median(times) * 1e3
+    raw = raw_simpy_timeouts_per_s()
+    eps = events / des_s
+    return {
+        "n_seasons": len(seasons),
+        "scenario_year_ms_median": per_system,
+        "season_soil_ms_median": statistics.median(soil_ms),
+        "events_per_s": eps,
+        "raw_simpy_timeouts_per_s": raw,
+        "event_ratio": eps / raw,
+    }
+
+
+def bench_table3(full: bool = False, sample_seasons: int = 1, workers: int | None = None, progress: bool = False) -> dict[str, Any]:
+    """Wall time of the Table 3 factorial on the local process pool (all cores by default).
+
+    Without ``full`` only the first ``sample_seasons`` seasons are run for every sweep point; the full 30-season
+    time is extrapolated linearly in the number of scenario-years (a scenario-year's cost does not depend on how
+    many others run).
+    """
+    from fleetsim.batch.runner import plan_batch, run_batch
+
+    path = EXPERIMENTS_DIR / "table3_sweep.yaml"
+    with tempfile.TemporaryDirectory(prefix="fleetsim-bench-") as tmp:
+        full_plan = plan_batch(path, out=Path(tmp) / "full", resume=False)
+        n_full = len(full_plan.scenarios)
+        if full:
+            plan = full_plan
+        else:
+            labels = [s.label for _, s in full_plan.weather.seasons][:sample_seasons]
+            plan = plan_batch(path, out=Path(tmp) / "sample", seasons=",".join(labels), resume=False)
+        t0 = time.perf_counter()
+        outcome = run_batch(plan, executor="local", workers=workers, progress=progress)
+        wall = time.perf_counter() - t0
+    n = len(plan.scenarios)
+    return {
+        "table3_scenario_years": n_full,
+        "table3_sample_scenario_years": n,
+        "table3_sample_wall_s": wall,
+        "table3_wall_s": wall if full else wall * n_full / n,
+        "table3_extrapolated": not full,
+        "table3_errors": outcome.n_error,
+    }
+
+
+def peak_rss_mb() -> float:
+    """Peak resident set size of this process and of its (waited-for) children [MB]."""
+    scale = 1024.0 if sys.platform != "darwin" else 1024.0 * 1024.0
+    own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / scale
+    children = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / scale
+    return max(own, children)
+
+
+def run_all(
+    *,
+    parts: tuple[str, ...] = ("base", "table3", "dp", "sizing"),
+    full: bool = False,
+    n_seasons: int | None = 10,
+    weather: Path | None = None,
+    workers: int | None = None,
+    progress: bool = False,
+    report: Callable[[str], None] = lambda _msg: None,
+) -> dict[str, Any]:
+    """Every benchmark asked for, as one flat dict of stable names."""
+    out: dict[str, Any] = {}
+    if "base" in parts:
+        report("base case: DES per scenario-year and events per second …")
+        out.update(bench_base_case(n_seasons=n_seasons, weather=weather))
+    if "table3" in parts:
+        report("Table 3 factorial " + ("(full) …" if full else "(sample of seasons, extrapolated) …"))
+        out.update(bench_table3(full=full, workers=workers, progress=progress))
+    if "dp" in parts:
+        report("series-hybrid DP on the 8-h cycle …")
+        from fleetsim.powertrain.series_hybrid.bench import bench_dp
+
+        out["dp_cycle_s"] = bench_dp()
+    if "sizing" in parts:
+        report("series-hybrid sizing search …")
+        from fleetsim.powertrain.series_hybrid.bench import bench_sizing
+
+        out["sizing_wall_s"] = bench_sizing(workers=workers)
+    out["peak_rss_mb"] = peak_rss_mb()
+    return out
+
+
+def _unit(key: str) -> str:
+    if key.endswith("_ms_median"):
+        return "ms"
+    if key.endswith("_per_s"):
+        return "1/s"
+    if key.endswith("_s"):
+        return "s"
+    if key.endswith("_mb"):
+        return "MB"
+    return ""
+
+
+def format_figures(fig: dict[str, Any]) -> str:
+    """A readable table of the figures with the SPEC §15 targets and the ratio to each."""
+    rows: list[tuple[str, Any, str, tuple[str, float] | None]] = []
+    for key, value in fig.items():
+        if isinstance(value, dict):
+            for sub, v in value.items():
+                if key == "dp_cycle_s":
+                    rows.append((f"dp_cycle_s_{sub}", v, "s", TARGETS.get(f"dp_cycle_s_{sub}")))
+                else:
+                    rows.append((f"{key}[{sub}]", v, _unit(key), TARGETS.get(key)))
+        else:
+            rows.append((key, value, _unit(key), TARGETS.get(key)))
+    lines = []
+    for name, value, unit, target in rows:
+        shown = f"{value:>12.4g}" if isinstance(value, float) else f"{value!s:>12}"
+        text = f"{name:<34} {shown} {unit:<4}"
+        if target is not None and isinstance(value, (int, float)) and not isinstance(value, bool):
+            op, t = target
+            ok = value <= t if op == "≤" else value >= t
+            text += f"  target {op} {t:g}: {value / t:.2f}× target, {'met' if ok else 'missed'}"
+        lines.append(text)
+    return "\n".join(lines)

@@ -1,0 +1,44 @@
+"""``fleetsim bench``: speed and memory figures against the SPEC §15 targets (prints; never fails on a target)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "bench",
+        help="measure speed and memory (base case, Table 3 factorial, series-hybrid DP and sizing)",
+        description=(
+            "Measure fleetsim's speed and memory and print each figure beside its SPEC §15 target: base-case "
+            "scenario-year time per system, DES events per second against raw SimPy timeouts in the same process, "
+            "the Table 3 factorial wall time on all cores (a sample of seasons, extrapolated, unless --full), the "
+            "series-hybrid DP time on the 8-h cycle per SoC grid, the full sizing search time, peak memory."
+        ),
+    )
+    p.add_argument("--json", type=Path, metavar="FILE", help="also write the figures to FILE (stable names)")
+    p.add_argument("--full", action="store_true", help="run the full Table 3 factorial (30 seasons) instead of a sample")
+    p.add_argument("--only", nargs="+", choices=("base", "table3", "dp", "sizing"), help="run only these parts")
+    p.add_argument("--seasons", type=int, default=10, help="base-case seasons to time (default 10)")
+    p.add_argument("--weather", type=Path, help="weather dataset for the base case (default: the experiment's)")
+    p.add_argument("--workers", type=int, help="worker processes (default: all cores)")
+    p.add_argument("--quiet", action="store_true", help="no progress messages")
+    p.set_defaults(func=_run)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from fleetsim.bench import format_figures, run_all
+
+    parts = tuple(args.only) if args.only else ("base", "table3", "dp", "sizing")
+    say = (lambda _m: None) if args.quiet else (lambda m: print(m, file=sys.stderr, flush=True))
+    fig = run_all(parts=parts, full=args.full, n_seasons=args.seasons, weather=args.weather, workers=args.workers,
+                  progress=not args.quiet, report=say)
+    print(format_figures(fig))
+    if args.json:
+        tmp = args.json.with_name(args.json.name + ".tmp")
+        tmp.write_text(json.dumps(fig, indent=2, default=float) + "\n", encoding="utf-8")
+        tmp.replace(args.json)
+    return 0
