@@ -63,6 +63,12 @@ class Ledger:
             self._last[vehicle] = len(self.records)
             self.records.append((vehicle, idx, t_h))
 
+    def move_last(self, vehicle: int, t_h: float) -> None:
+        """Move the start of the vehicle's last (future) state record to ``t_h`` (a planned change came early)."""
+        last = self._last[vehicle]
+        v, idx, _ = self.records[last]
+        self.records[last] = (v, idx, t_h)
+
     # ------------------------------------------------------------------ queue
     def enter_queue(self) -> None:
         self.queue_length += 1

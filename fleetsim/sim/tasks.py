@@ -1,15 +1,16 @@
 """Field-tasks: one operation on one field, worked by every vehicle on it at once (SPEC §3, §7).
 
-Progress is rate-based: the task's remaining area falls at the sum of the work rates of the vehicles on it. When a
-vehicle joins or leaves, the remaining area is brought up to date and the completion time is recomputed. Each
-worker tells when it will leave (its run limit), so a completion timer is only scheduled when the task would be
-done before the earliest planned leave — otherwise that leave recomputes it anyway; a superseded timer is ignored
-(its version is stale). At completion the vehicles still on the task are interrupted: they stop and go home.
-Nothing ticks.
+Progress is rate-based: the task's remaining area falls at the sum of the work rates of the vehicles on it. A vehicle
+joins when it arrives and says when it will leave (its run limit), so the task's rate is a known step function of
+time: remaining area and completion time follow analytically, without an event at each planned leave. A
+completion timer is scheduled only when the task would be done while vehicles are still on it; a join supersedes
+it (stale timers are ignored by version). At completion the vehicles still on the task are interrupted: they stop
+and drive home. Nothing ticks.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import simpy
@@ -51,7 +52,7 @@ class FieldTask:
         self.remaining_ha = defn.area_ha
         self.rate_ha_per_h = 0.0
         self.last_h = 0.0
-        self.workers: dict[object, float] = {}  # process → planned leave time [h]
+        self.workers: dict[object, tuple[float, float]] = {}  # process → (rate [ha/h], planned leave [h])
         self.done = env.event()
         self.completed_h: float | None = None
         self.opened_h: float | None = None
@@ -59,39 +60,56 @@ class FieldTask:
         self.on_complete = None  # callable(task) set by the dispatcher
 
     def _advance(self) -> None:
+        """Bring the remaining area up to now, retiring the workers whose planned leave has passed."""
         now = self.env.now
-        if self.rate_ha_per_h:
-            self.remaining_ha -= self.rate_ha_per_h * (now - self.last_h)
+        t = self.last_h
+        if self.workers:
+            for process, (rate, leave_h) in sorted(self.workers.items(), key=lambda kv: kv[1][1]):
+                if leave_h > now:
+                    break
+                self.remaining_ha -= self.rate_ha_per_h * (leave_h - t)
+                self.rate_ha_per_h -= rate
+                t = leave_h
+                del self.workers[process]
+            if not self.workers:
+                self.rate_ha_per_h = 0.0
+        self.remaining_ha -= self.rate_ha_per_h * (now - t)
         self.last_h = now
 
-    def join(self, rate_ha_per_h: float, leave_h: float, process) -> None:
-        """A vehicle (its ``process``) starts working the task at ``rate_ha_per_h`` until ``leave_h`` at the latest."""
+    def join(self, rate_ha_per_h: float, leave_h: float, process) -> float:
+        """A vehicle (its ``process``) works the task at ``rate_ha_per_h`` from now until ``leave_h``.
+
+        Returns the time the vehicle will actually stop: ``leave_h``, unless the task is done earlier (then the
+        vehicle is interrupted at completion).
+        """
         self._advance()
-        self.workers[process] = leave_h
+        self.workers[process] = (rate_ha_per_h, leave_h)
         self.rate_ha_per_h += rate_ha_per_h
         self._reschedule()
+        return leave_h
 
-    def leave(self, rate_ha_per_h: float, process) -> None:
-        """A vehicle stops working the task (its run limit, or the task is done)."""
-        del self.workers[process]
-        if self.completed_h is not None:
-            return
-        self._advance()
-        self.rate_ha_per_h -= rate_ha_per_h
-        if not self.workers:
-            self.rate_ha_per_h = 0.0
-        self._reschedule()
+    def _completion_h(self) -> float:
+        """When the remaining area runs out at the planned rates (inf if the workers leave first)."""
+        t = self.env.now
+        remaining = self.remaining_ha
+        rate = self.rate_ha_per_h
+        eps = AREA_EPS_FRACTION * self.defn.area_ha
+        for r, leave_h in sorted(self.workers.values(), key=lambda v: v[1]):
+            if rate > 0 and remaining <= rate * (leave_h - t) + eps:
+                return t + max(remaining, 0.0) / rate
+            remaining -= rate * (leave_h - t)
+            rate -= r
+            t = leave_h
+        return math.inf
 
     def _reschedule(self) -> None:
         self._version += 1
         if self.remaining_ha <= AREA_EPS_FRACTION * self.defn.area_ha:
             self._complete()
             return
-        if self.rate_ha_per_h > 0:
-            delay = self.remaining_ha / self.rate_ha_per_h
-            if self.env.now + delay >= min(self.workers.values()):
-                return  # a worker leaves first and reschedules then
-            timer = self.env.timeout(delay)
+        t_c = self._completion_h()
+        if math.isfinite(t_c):
+            timer = self.env.timeout(t_c - self.env.now)
             version = self._version
             timer.callbacks.append(lambda _ev: self._timer(version))
 
@@ -102,14 +120,16 @@ class FieldTask:
     def _complete(self) -> None:
         if self.completed_h is not None:
             return
-        self.remaining_ha = 0.0
-        self.last_h = self.env.now
-        self.completed_h = self.env.now
-        self.done.succeed()
-        active = self.env.active_process
-        for process in self.workers:
-            if process is not active:
+        now = self.env.now
+        self.completed_h = now
+        for process, (_rate, leave_h) in self.workers.items():
+            if leave_h > now:
                 process.interrupt("task done")
+        self.workers.clear()
+        self.rate_ha_per_h = 0.0
+        self.remaining_ha = 0.0
+        self.last_h = now
+        self.done.succeed()
         if self.on_complete is not None:
             self.on_complete(self)
 

@@ -127,27 +127,29 @@ class Tractor:
             yield env.timeout(trip.time_h)
             self._draw(trip.wheel_energy_kwh, None)
             account.wheel_road_kwh += trip.wheel_energy_kwh
-            # (5) field work, unless the task was finished by the others meanwhile
+            # (5) field work, unless the task was finished by the others meanwhile, and (6) back to the farm:
+            # one timeout for both — the task knows when this vehicle leaves and interrupts it if done earlier
             if task.completed_h is None:
                 rate = op.work_rate_ha_per_h
-                ledger.set_state(vid, "field_work", env.now)
                 start = env.now
+                ledger.set_state(vid, "field_work", start)
+                ledger.set_state(vid, "transport", start + run_h)
                 task.join(rate, start + run_h, self.process)
                 try:
-                    yield env.timeout(run_h)
-                except simpy.Interrupt:
-                    pass  # the field-task was completed by the fleet
-                task.leave(rate, self.process)
-                worked_h = env.now - start
+                    yield env.timeout(run_h + trip.time_h)
+                    worked_h = run_h
+                except simpy.Interrupt:  # the fleet completed the field-task
+                    worked_h = env.now - start
+                    ledger.move_last(vid, env.now)
+                    yield env.timeout(trip.time_h)
                 wheel = op.field_power_kw * worked_h
                 self._draw(wheel, task.defn.operation)
                 ops = account.wheel_field_kwh
                 ops[task.defn.operation] = ops.get(task.defn.operation, 0.0) + wheel
                 account.field_area_ha += rate * worked_h
                 account.runs += 1
-                ledger.set_state(vid, "transport", env.now)
-            # (6) back to the farm
-            yield env.timeout(trip.time_h)
+            else:
+                yield env.timeout(trip.time_h)
             self._draw(trip.wheel_energy_kwh, None)
             account.wheel_road_kwh += trip.wheel_energy_kwh
             # (7) recharge, swap or refuel
