@@ -117,15 +117,41 @@ def load_experiment(path: str | Path, *, weather_override: str | Path | None = N
     if not farm_path.is_file():
         raise ConfigError(path, "farm", spec.farm, f"farm file not found (looked for {farm_path})")
     farm = load_farm(farm_path)
+    from fleetsim.sim.prepare import implements_path
+
+    if not implements_path(farm).is_file():
+        raise ConfigError(farm_path, "implements", farm.implements,
+                          f"implement set not found (looked for {implements_path(farm)})")
     weather = Path(weather_override) if weather_override is not None else resolve_path(spec.weather, path)
     if not weather.is_dir():
         field = "--weather" if weather_override is not None else "weather"
         raise ConfigError(path, field, str(weather_override or spec.weather), "weather dataset folder not found")
     exp = Experiment(spec=spec, path=path, farm=farm, farm_path=farm_path, weather_path=weather)
-    # Every sweep point must build valid specs: check them all now, before anything runs.
-    for _ in expand_points(exp):
-        pass
+    # Every sweep point must build valid specs and feasible implements: check them all now, before anything runs.
+    check_points(exp, expand_points(exp))
     return exp
+
+
+def check_points(exp: Experiment, points: list[SweepPoint]) -> None:
+    """Match every operation's implement to every system's vehicles (SPEC §5); an impossible match (a ``fixed``
+    width needing more than P_V, a missing implement) is a ConfigError naming the system's field."""
+    from fleetsim.exceptions import PhysicsError
+    from fleetsim.sim.prepare import field_operations
+
+    seen: set[tuple[str, float, float]] = set()
+    for p in points:
+        v = p.system.vehicles
+        key = (p.farm.model_dump_json(), v.power_kw, v.mass_kg)
+        if key in seen:
+            continue
+        seen.add(key)
+        try:
+            field_operations(p.farm, v)
+        except PhysicsError as exc:
+            raise ConfigError(
+                exp.path, f"systems[{p.system.name}].vehicles.power_kw", v.power_kw,
+                f"{exc} (farm {exp.farm_path.name}: width_rule {p.farm.width_rule!r}, implements {p.farm.implements!r})",
+            ) from None
 
 
 # --------------------------------------------------------------------------- sweeps
@@ -201,6 +227,12 @@ def expand_points(exp: Experiment) -> list[SweepPoint]:
     """
     points: list[SweepPoint] = []
     sweep = exp.spec.sweep
+    if sweep is not None:
+        for path, p in sweep.parameters.items():
+            if p.systems is None and not any(_has_path(s, path) for s in exp.spec.systems):
+                raise ConfigError(exp.path, f"sweep.parameters.{path}", list(p.values),
+                                  "not a config path of any system (e.g. 'vehicles.count', "
+                                  "'energy_supply.charger_power_kw', 'farm.fields.distance_km')")
     for si, system in enumerate(exp.spec.systems):
         if sweep is None:
             combos: list[tuple[tuple[str, Any], ...]] = [()]

@@ -194,6 +194,43 @@ class DieselTankSpec(Spec):
     engine_efficiency: Fraction = _D["diesel_engine_efficiency"]
 
 
+class SeriesHybridSpec(Spec):
+    """A series-hybrid fleet tractor (SPEC §12.5): ICE, generator, battery, traction EM and a diesel tank.
+
+    The default configuration (70 kW ICE, 70 kW generator, 30 kWh battery, G 0.25, 80 kW EM) is one the DP
+    finds charge-sustaining at the study's 50 kW field power; a 50 kW ICE is not (docs/hybrid_fleet.md).
+
+    ice_kw, generator_kw : rated ICE and generator power [kW]; battery_kwh : E_bat [kWh]; gear_ratio : G, ICE →
+    generator [-]; em_kw : traction EM [kW]; tank_l : diesel tank [L]; reserve_fraction : share of the tank kept
+    as reserve — the vehicle returns when it reaches it [-]; soc_cd_limit : charge-depleting down to this SoC,
+    charge-sustaining below [-]; soc_max : SoC after a full charge, start of the charge-depleting trace [-];
+    soc_step : SoC grid step of the DP [-]; seed : seed of the per-operation load traces.
+    """
+
+    ice_kw: PositiveFloat = 70.0
+    generator_kw: PositiveFloat = 70.0
+    battery_kwh: PositiveFloat = 30.0
+    gear_ratio: PositiveFloat = 0.25
+    em_kw: PositiveFloat = 80.0
+    tank_l: PositiveFloat = _D["diesel_tank_l"]
+    reserve_fraction: Annotated[float, Field(ge=0, lt=1)] = 0.1
+    soc_cd_limit: Annotated[float, Field(gt=0, lt=1)] = 0.5
+    soc_max: Fraction = 1.0
+    soc_step: Annotated[float, Field(ge=0.001, le=0.1)] = 0.01
+    seed: Annotated[int, Field(ge=0)] = 0
+
+    @model_validator(mode="after")
+    def _window(self) -> SeriesHybridSpec:
+        if self.soc_cd_limit >= self.soc_max:
+            raise ValueError(f"soc_cd_limit ({self.soc_cd_limit}) must be below soc_max ({self.soc_max})")
+        return self
+
+    @property
+    def reserve_l(self) -> float:
+        """The tank reserve [L]."""
+        return self.tank_l * self.reserve_fraction
+
+
 class VehicleSpec(Spec):
     """The vehicles of a system: all identical (SPEC §7)."""
 
@@ -204,9 +241,17 @@ class VehicleSpec(Spec):
     transmission_efficiency: Fraction = _D["transmission_efficiency"]
     battery: BatterySpec | None = None
     diesel: DieselTankSpec | None = None
+    hybrid: SeriesHybridSpec | None = None
 
     @model_validator(mode="after")
     def _store(self) -> VehicleSpec:
+        if self.powertrain == "series_hybrid":
+            if self.battery is not None or self.diesel is not None:
+                raise ValueError("a series_hybrid vehicle gives its battery and tank under 'hybrid', not 'battery'/'diesel'")
+            if self.hybrid is None:
+                object.__setattr__(self, "hybrid", SeriesHybridSpec())
+        elif self.hybrid is not None:
+            raise ValueError(f"a {self.powertrain} vehicle has no 'hybrid' section (only powertrain: series_hybrid)")
         if self.powertrain == "battery_electric":
             if self.diesel is not None:
                 raise ValueError("a battery_electric vehicle has no 'diesel' tank")
@@ -269,8 +314,20 @@ class PumpSpec(Spec):
     flow_l_per_min: PositiveFloat = _D["pump_flow_l_per_min"]
 
 
+class PumpAndChargerSpec(Spec):
+    """Series-hybrid supply (SPEC §12.5): ``pumps`` diesel pumps, and ``chargers`` (0 = none) of P_C kW that a
+    returning hybrid plugs into when one is free (it does not queue for them)."""
+
+    kind: Literal["pump_and_charger"]
+    pumps: Annotated[int, Field(ge=1, le=100)] = 1
+    flow_l_per_min: PositiveFloat = _D["pump_flow_l_per_min"]
+    chargers: Annotated[int, Field(ge=0, le=100)] = 0
+    charger_power_kw: PositiveFloat = _D["vehicle_power_kw"]
+    charger_efficiency: Fraction = _D["charger_efficiency"]
+
+
 EnergySupplySpec = Annotated[
-    ConductiveChargingSpec | BatteryExchangeSpec | PumpSpec, Field(discriminator="kind")
+    ConductiveChargingSpec | BatteryExchangeSpec | PumpSpec | PumpAndChargerSpec, Field(discriminator="kind")
 ]
 
 
@@ -302,8 +359,10 @@ class SystemSpec(Spec):
     def _compatible(self) -> SystemSpec:
         kind = self.energy_supply.kind
         pt = self.vehicles.powertrain
-        if pt == "battery_electric" and kind == "pump":
-            raise ValueError("a battery_electric fleet needs 'conductive' or 'battery_exchange' energy supply, not 'pump'")
+        if pt == "battery_electric" and kind in ("pump", "pump_and_charger"):
+            raise ValueError(f"a battery_electric fleet needs 'conductive' or 'battery_exchange' energy supply, not {kind!r}")
         if pt == "diesel" and kind != "pump":
             raise ValueError(f"a diesel fleet needs energy_supply kind 'pump', not {kind!r}")
+        if pt == "series_hybrid" and kind != "pump_and_charger":
+            raise ValueError(f"a series_hybrid fleet needs energy_supply kind 'pump_and_charger', not {kind!r}")
         return self

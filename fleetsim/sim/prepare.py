@@ -14,6 +14,7 @@ from functools import lru_cache
 from pathlib import Path
 
 from fleetsim.config.schema import FarmSpec, VehicleSpec
+from fleetsim.exceptions import ConfigError
 from fleetsim.paths import DATA_DIR
 from fleetsim.physics.fieldwork import FieldOperation, field_operation, load_implements, soil_texture_factor
 from fleetsim.physics.road import RoadTrip, road_trip
@@ -119,8 +120,6 @@ def _field_operations(farm: FarmSpec, vehicle: VehicleSpec, draft_factors: dict[
     out: dict[str, FieldOperation] = {}
     for op in sorted(farm.operations()):
         if op not in implements:
-            from fleetsim.exceptions import ConfigError
-
             raise ConfigError(farm.name, "implements", farm.implements, f"has no implement for operation {op!r} (has {sorted(implements)})")
         out[op] = field_operation(
             implements[op],

@@ -1,0 +1,104 @@
+"""Bad experiments and farms are rejected before anything runs: exit code 2, a message naming the file, the field
+path and the value, and nothing written."""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+
+import pytest
+import yaml
+
+from fleetsim.cli import main
+from fleetsim.paths import EXPERIMENTS_DIR, FARMS_DIR, WEATHER_DIR
+
+BASE = yaml.safe_load((EXPERIMENTS_DIR / "uppsala_base.yaml").read_text(encoding="utf-8"))
+FARM = yaml.safe_load((FARMS_DIR / "uppsala_200ha.yaml").read_text(encoding="utf-8"))
+
+
+def write_experiment(tmp_path: Path, change, farm_change=None) -> Path:
+    exp = copy.deepcopy(BASE)
+    exp["weather"] = str(WEATHER_DIR / "uppsala")
+    farm = copy.deepcopy(FARM)
+    if farm_change is not None:
+        farm_change(farm)
+    farm_file = tmp_path / "farm.yaml"
+    farm_file.write_text(yaml.safe_dump(farm), encoding="utf-8")
+    exp["farm"] = str(farm_file)
+    change(exp)
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(exp, sort_keys=False), encoding="utf-8")
+    return path
+
+
+def run_bad(tmp_path: Path, capsys, change, farm_change=None) -> str:
+    path = write_experiment(tmp_path, change, farm_change)
+    out = tmp_path / "out"
+    code = main(["run", str(path), "--out", str(out), "--quiet", "--no-figures"])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert not out.exists(), "nothing may be written for a rejected experiment"
+    return err
+
+
+def test_unknown_key(tmp_path, capsys):
+    err = run_bad(tmp_path, capsys, lambda e: e["systems"][0]["energy_supply"].update(charger_speed=3))
+    assert "bad.yaml" in err and "systems[0].energy_supply.charger_speed" in err and "unknown key" in err
+
+
+def test_wrong_type(tmp_path, capsys):
+    err = run_bad(tmp_path, capsys, lambda e: e["systems"][1]["vehicles"].update(count="two"))
+    assert "systems[1].vehicles.count" in err and "'two'" in err and "integer" in err
+
+
+def test_negative_battery(tmp_path, capsys):
+    err = run_bad(tmp_path, capsys, lambda e: e["systems"][0]["vehicles"]["battery"].update(rated_kwh=-50))
+    assert "systems[0].vehicles.battery.rated_kwh" in err and "-50" in err and "greater than 0" in err
+
+
+def test_field_power_above_vehicle_power_with_fixed_widths(tmp_path, capsys):
+    def farm(f):
+        f["implements"] = "lagnelov2020_table_a2.csv"
+        f["width_rule"] = "fixed"
+
+    def exp(e):
+        e["systems"][2]["vehicles"]["power_kw"] = 30
+
+    err = run_bad(tmp_path, capsys, exp, farm)
+    assert "systems[Diesel-24].vehicles.power_kw" in err and "30" in err
+    assert "exceeds the vehicle power limit" in err and "fixed" in err
+
+
+def test_missing_farm_file(tmp_path, capsys):
+    err = run_bad(tmp_path, capsys, lambda e: e.update(farm=str(tmp_path / "nowhere.yaml")))
+    assert "field 'farm'" in err and "nowhere.yaml" in err and "not found" in err
+
+
+def test_missing_weather_folder(tmp_path, capsys):
+    err = run_bad(tmp_path, capsys, lambda e: e.update(weather=str(tmp_path / "no-weather")))
+    assert "field 'weather'" in err and "no-weather" in err
+
+
+def test_bad_farm_field_names_the_farm_file(tmp_path, capsys):
+    err = run_bad(tmp_path, capsys, lambda e: None, lambda f: f["fields"][3].update(area_ha=-13))
+    assert "farm.yaml" in err and "fields[3].area_ha" in err and "-13" in err
+
+
+def test_slot_naming_a_crop_grown_nowhere(tmp_path, capsys):
+    err = run_bad(tmp_path, capsys, lambda e: None, lambda f: f["slots"][0]["operations"].update(rye="harrow"))
+    assert "farm.yaml" in err and "rye" in err
+
+
+def test_sweep_path_that_is_not_a_config_path(tmp_path, capsys):
+    err = run_bad(tmp_path, capsys, lambda e: e.update(sweep={"parameters": {"vehicles.colour": ["red"]}}))
+    assert "vehicles.colour" in err
+
+
+def test_bes_needs_a_battery_count(tmp_path, capsys):
+    err = run_bad(tmp_path, capsys, lambda e: e["systems"][1]["energy_supply"].pop("additional_batteries"))
+    assert "systems[1].energy_supply" in err and "spare_batteries" in err
+
+
+def test_missing_implement_set(tmp_path, capsys):
+    err = run_bad(tmp_path, capsys, lambda e: None, lambda f: f.update(implements="nope.csv"))
+    assert "farm.yaml" in err and "implements" in err and "nope.csv" in err
