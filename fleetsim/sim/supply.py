@@ -273,4 +273,8 @@ def make_supply(env, spec, ledger: Ledger, powertrain: Powertrain, n_vehicles: i
         return BatteryExchange(env, spec, ledger, powertrain, n_vehicles)
     if isinstance(spec, PumpSpec):
         return DieselPump(env, spec, ledger, powertrain)
+    if getattr(spec, "kind", None) == "pump_and_charger":
+        from fleetsim.sim.supply_hybrid import PumpAndCharger
+
+        return PumpAndCharger(env, spec, ledger, powertrain)
     raise TypeError(f"unknown energy supply {spec!r}")

@@ -41,7 +41,7 @@ class FieldTask:
 
     __slots__ = (
         "env", "defn", "op", "workability", "remaining_ha", "rate_ha_per_h", "last_h", "workers",
-        "done", "completed_h", "opened_h", "_version", "on_complete",
+        "done", "completed_h", "opened_h", "_version", "on_complete", "run_limit_h",
     )
 
     def __init__(self, env: simpy.Environment, defn: TaskDef, op: FieldOperation, workability: Workability) -> None:
@@ -58,6 +58,7 @@ class FieldTask:
         self.opened_h: float | None = None
         self._version = 0
         self.on_complete = None  # callable(task) set by the dispatcher
+        self.run_limit_h: float | None = None  # the fleet's run limit from a full store (vehicles are identical)
 
     def _advance(self) -> None:
         """Bring the remaining area up to now, retiring the workers whose planned leave has passed."""

@@ -54,6 +54,7 @@ class Tractor:
         self.trips = trips
         self.schedule = schedule
         self.store: Store = powertrain.full_store()
+        self._full = self.store
         self.battery = None  # set by a battery-exchange supply
         self.window_day = -1
         self.window_end_h = -math.inf
@@ -106,14 +107,7 @@ class Tractor:
 
             op = task.op
             trip = self.trips[task.defn.field_n]
-            capacity = self.powertrain.wheel_capacity_kwh(self.store, task.defn.operation)
-            run_h = (capacity - 2.0 * trip.wheel_energy_kwh) / op.field_power_kw  # L2020 Eq. 14
-            if run_h <= MIN_RUN_H:
-                raise PhysicsError(
-                    f"vehicle {vid} cannot work field {task.defn.field_n} ({trip.distance_km:g} km away): a full "
-                    f"store gives {capacity:.3f} kWh at the wheels, the round trip alone takes "
-                    f"{2 * trip.wheel_energy_kwh:.3f} kWh"
-                )
+            run_h = self._run_limit_h(task, trip)
             if manned:
                 self._open_window()
                 run_h = min(run_h, self._window_run_h(trip, op.field_power_kw, task.defn.operation))
@@ -122,11 +116,9 @@ class Tractor:
                     yield env.timeout(math.floor(env.now / 24.0) * 24.0 + 24.0 - env.now)
                     continue
 
-            # (4) to the field
+            # (4) to the field (its energy is drawn with the way back, once home)
             ledger.set_state(vid, "transport", env.now)
             yield env.timeout(trip.time_h)
-            self._draw(trip.wheel_energy_kwh, None)
-            account.wheel_road_kwh += trip.wheel_energy_kwh
             # (5) field work, unless the task was finished by the others meanwhile, and (6) back to the farm:
             # one timeout for both — the task knows when this vehicle leaves and interrupts it if done earlier
             if task.completed_h is None:
@@ -150,10 +142,28 @@ class Tractor:
                 account.runs += 1
             else:
                 yield env.timeout(trip.time_h)
-            self._draw(trip.wheel_energy_kwh, None)
-            account.wheel_road_kwh += trip.wheel_energy_kwh
+            self._draw(2.0 * trip.wheel_energy_kwh, None)
+            account.wheel_road_kwh += 2.0 * trip.wheel_energy_kwh
             # (7) recharge, swap or refuel
             yield from self.supply.replenish(self)
+
+    def _run_limit_h(self, task, trip: RoadTrip) -> float:
+        """L2020 Eq. 14: (E_wheel,now − 2 E_road(n)) / P_field [h]; the same for every run that leaves with a full
+        store, so it is kept per task."""
+        full = self.store == self._full
+        if full and task.run_limit_h is not None:
+            return task.run_limit_h
+        capacity = self.powertrain.wheel_capacity_kwh(self.store, task.defn.operation)
+        run_h = (capacity - 2.0 * trip.wheel_energy_kwh) / task.op.field_power_kw
+        if run_h <= MIN_RUN_H:
+            raise PhysicsError(
+                f"vehicle {self.id} cannot work field {task.defn.field_n} ({trip.distance_km:g} km away): a full "
+                f"store gives {capacity:.3f} kWh at the wheels, the round trip alone takes "
+                f"{2 * trip.wheel_energy_kwh:.3f} kWh"
+            )
+        if full:
+            task.run_limit_h = run_h
+        return run_h
 
     def _draw(self, wheel_kwh: float, operation: str | None) -> None:
         self.store, draw = self.powertrain.draw(self.store, wheel_kwh, operation)

@@ -1,0 +1,82 @@
+"""Energy supply for series-hybrid fleets (SPEC §12.5): diesel pumps, and optional chargers for the battery.
+
+A returning hybrid queues (FIFO) for one of the pumps and refuels to a full tank at ``flow_l_per_min``; then, if
+one of the farm's chargers is free, it plugs in and charges its battery to ``soc_max`` at P_C η_charger (L2020
+Eq. 15, linear in the energy). It never waits for a charger: with none free (or none at all) it leaves with the
+battery as it is and works charge-sustaining. Same interface as the supplies of :mod:`fleetsim.sim.supply`.
+"""
+
+from __future__ import annotations
+
+import simpy
+
+from fleetsim.config.schema import PumpAndChargerSpec
+from fleetsim.exceptions import InvariantError
+from fleetsim.physics.energy import charge_time_h, grid_energy_kwh, refuel_time_h
+from fleetsim.powertrain.base import Powertrain, Store
+from fleetsim.sim.ledger import Ledger
+from fleetsim.sim.supply import ChargerBank, _Queueing
+
+#: A battery this close to full [kWh] is not plugged in (a charge session of no energy is not a charge).
+MIN_CHARGE_KWH = 1e-9
+
+
+class PumpAndCharger(_Queueing):
+    """Pumps for refuelling and, optionally, chargers a hybrid uses when one is free (SPEC §12.5)."""
+
+    def __init__(self, env: simpy.Environment, spec: PumpAndChargerSpec, ledger: Ledger, powertrain: Powertrain) -> None:
+        self.env = env
+        self.spec = spec
+        self.ledger = ledger
+        self.full = powertrain.full_store()
+        self.pumps = ChargerBank(env, spec.pumps)
+        self.chargers = ChargerBank(env, spec.chargers)
+        self.h_per_l = float(refuel_time_h(1.0, spec.flow_l_per_min))
+        # Eq. 15 and the grid energy are linear in the energy charged: evaluate them once per kWh.
+        self.h_per_kwh = float(charge_time_h(1.0, spec.charger_power_kw, spec.charger_efficiency))
+        self.grid_per_kwh = float(grid_energy_kwh(1.0, spec.charger_efficiency))
+
+    def service_time_h(self, store: Store) -> float:
+        """Refuel time plus, when the farm has chargers, the time to charge to full (an upper bound: a
+        vehicle that finds no charger free leaves after refuelling) [h]."""
+        refuel = (self.full.fuel_l - store.fuel_l) * self.h_per_l
+        charge = (self.full.battery_kwh - store.battery_kwh) * self.h_per_kwh if self.spec.chargers else 0.0
+        return refuel + charge
+
+    def replenish(self, vehicle):
+        env, ledger = self.env, self.ledger
+        account = ledger.accounts[vehicle.id]
+        arrived = env.now
+        slot = self.pumps.take((yield from self._wait(vehicle, self.pumps.acquire())))
+        ledger.record_wait(env.now - arrived)  # the pump wait: a hybrid never waits for a charger
+        ledger.set_state(vehicle.id, "charge", env.now)
+        litres = self.full.fuel_l - vehicle.store.fuel_l
+        yield env.timeout(litres * self.h_per_l)
+        vehicle.store = Store(battery_kwh=vehicle.store.battery_kwh, fuel_l=self.full.fuel_l)
+        ledger.fuel_refuelled_l += litres
+        account.refuels += 1
+        self.pumps.give_back(slot)
+
+        need = self.full.battery_kwh - vehicle.store.battery_kwh
+        if need > MIN_CHARGE_KWH and self.chargers.free and not self.chargers.waiting:
+            slot = self.chargers.take(self.chargers.acquire())
+            yield env.timeout(need * self.h_per_kwh)
+            vehicle.store = self.full
+            ledger.battery_charged_kwh += need
+            ledger.grid_kwh += need * self.grid_per_kwh
+            account.charges += 1
+            self.chargers.give_back(slot)
+
+    def initial_energy(self, n_vehicles: int) -> Store:
+        return Store(battery_kwh=self.full.battery_kwh * n_vehicles, fuel_l=self.full.fuel_l * n_vehicles)
+
+    def stored_energy(self, vehicles) -> Store:
+        return Store(battery_kwh=sum(v.store.battery_kwh for v in vehicles), fuel_l=sum(v.store.fuel_l for v in vehicles))
+
+    def check(self, vehicles) -> None:
+        for what, bank in (("pump", self.pumps), ("charger", self.chargers)):
+            n_busy = sum(bank.busy)
+            if n_busy + len(bank.free) != len(bank.busy):
+                raise InvariantError(f"{what} count broken: {n_busy} busy + {len(bank.free)} free ≠ {len(bank.busy)}")
+        if self.chargers.waiting:
+            raise InvariantError(f"{len(self.chargers.waiting)} hybrids queued for a charger; they must never wait for one")
