@@ -38,21 +38,28 @@ def _value_at(data: Any, loc: tuple[Any, ...]) -> Any:
     return cur
 
 
-def config_error_from(exc: ValidationError, file: Any, data: Any, prefix: str = "") -> ConfigError:
-    """The first error of a pydantic ValidationError as a :class:`ConfigError`."""
-    err = exc.errors(include_url=False)[0]
-    loc = tuple(err.get("loc", ()))
-    # Drop discriminator tags (e.g. 'conductive') that pydantic inserts after a tagged-union field.
+def _user_loc(loc: tuple[Any, ...], data: Any) -> tuple[Any, ...]:
+    """Drop the tags pydantic inserts for tagged unions (``energy_supply.conductive.chargers`` → the data has no key
+    'conductive', its ``kind`` is 'conductive'), so the path is the one the user wrote."""
     clean: list[Any] = []
     cur = data
     for part in loc:
-        if isinstance(cur, dict) and isinstance(part, str) and part not in cur and clean and err["type"] != "missing":
-            # a union tag such as 'battery_exchange': skip it when it is not a key of the data
-            if part in {"conductive", "battery_exchange", "pump", "autonomous", "manned"}:
-                continue
+        if isinstance(cur, dict) and isinstance(part, str) and part not in cur and cur.get("kind") == part:
+            continue
         clean.append(part)
-        cur = cur.get(part) if isinstance(cur, dict) else (cur[part] if isinstance(cur, list) and isinstance(part, int) and part < len(cur) else None)
-    loc = tuple(clean)
+        if isinstance(cur, dict):
+            cur = cur.get(part)
+        elif isinstance(cur, list) and isinstance(part, int) and 0 <= part < len(cur):
+            cur = cur[part]
+        else:
+            cur = None
+    return tuple(clean)
+
+
+def config_error_from(exc: ValidationError, file: Any, data: Any, prefix: str = "") -> ConfigError:
+    """The first error of a pydantic ValidationError as a :class:`ConfigError`."""
+    err = exc.errors(include_url=False)[0]
+    loc = _user_loc(tuple(err.get("loc", ())), data)
     path = field_path(loc)
     if prefix:
         path = f"{prefix}.{path}" if path != "(top level)" else prefix
@@ -60,8 +67,7 @@ def config_error_from(exc: ValidationError, file: Any, data: Any, prefix: str = 
     if kind == "missing":
         return ConfigError(file, path, None, "a required field is missing")
     if kind == "extra_forbidden":
-        value = err.get("input")
-        return ConfigError(file, path, value, "unknown key (not part of the schema)")
+        return ConfigError(file, path, err.get("input"), "unknown key (not part of the schema)")
     value = _value_at(data, loc)
     if value is _MISSING:
         value = err.get("input")

@@ -197,8 +197,8 @@ class DieselTankSpec(Spec):
 class SeriesHybridSpec(Spec):
     """A series-hybrid fleet tractor (SPEC §12.5): ICE, generator, battery, traction EM and a diesel tank.
 
-    The default configuration (70 kW ICE, 70 kW generator, 30 kWh battery, G 0.25, 80 kW EM) is one the DP
-    finds charge-sustaining at the study's 50 kW field power; a 50 kW ICE is not (docs/hybrid_fleet.md).
+    The default configuration (70 kW ICE, 70 kW generator, 30 kWh battery, G 0.3, 80 kW EM) is one the DP
+    finds charge-sustaining at the study's 50 kW field power; 50 and 60 kW gensets are not (docs/hybrid_fleet.md).
 
     ice_kw, generator_kw : rated ICE and generator power [kW]; battery_kwh : E_bat [kWh]; gear_ratio : G, ICE →
     generator [-]; em_kw : traction EM [kW]; tank_l : diesel tank [L]; reserve_fraction : share of the tank kept
@@ -210,7 +210,7 @@ class SeriesHybridSpec(Spec):
     ice_kw: PositiveFloat = 70.0
     generator_kw: PositiveFloat = 70.0
     battery_kwh: PositiveFloat = 30.0
-    gear_ratio: PositiveFloat = 0.25
+    gear_ratio: PositiveFloat = 0.3
     em_kw: PositiveFloat = 80.0
     tank_l: PositiveFloat = _D["diesel_tank_l"]
     reserve_fraction: Annotated[float, Field(ge=0, lt=1)] = 0.1
@@ -221,8 +221,21 @@ class SeriesHybridSpec(Spec):
 
     @model_validator(mode="after")
     def _window(self) -> SeriesHybridSpec:
+        # the DP's SoC window and grid rules live with the series-hybrid parameters (SPEC §12.2)
+        from fleetsim.powertrain.series_hybrid.dp import dp_settings, soc_grid
+        from fleetsim.powertrain.series_hybrid.model import default_parameters
+
         if self.soc_cd_limit >= self.soc_max:
             raise ValueError(f"soc_cd_limit ({self.soc_cd_limit}) must be below soc_max ({self.soc_max})")
+        settings = dp_settings(default_parameters())
+        for name in ("soc_cd_limit", "soc_max"):
+            if not settings.soc_min <= getattr(self, name) <= settings.soc_max:
+                raise ValueError(f"{name} ({getattr(self, name)}) must lie in the DP's SoC window "
+                                 f"[{settings.soc_min:g}, {settings.soc_max:g}]")
+        try:
+            soc_grid(self.soc_step, settings)
+        except ValueError as exc:
+            raise ValueError(f"soc_step: {exc}") from None
         return self
 
     @property

@@ -7,8 +7,12 @@ from fleetsim.powertrain.base import Draw, Powertrain, Store
 __all__ = ["Draw", "Powertrain", "Store", "make_powertrain"]
 
 
-def make_powertrain(vehicle) -> Powertrain:  # vehicle: VehicleSpec
-    """The powertrain object of a vehicle spec."""
+def make_powertrain(vehicle, farm=None, draft_factors=None) -> Powertrain:
+    """The powertrain object of a vehicle spec (``VehicleSpec``).
+
+    A series hybrid derives its per-operation fuel and battery rates from the farm's field operations (and a
+    replicate's draft factors), so it needs the farm; the other powertrains do not.
+    """
     if vehicle.powertrain == "battery_electric":
         from fleetsim.powertrain.electric import BatteryElectric
 
@@ -18,7 +22,7 @@ def make_powertrain(vehicle) -> Powertrain:  # vehicle: VehicleSpec
 
         return Diesel.from_spec(vehicle)
     if vehicle.powertrain == "series_hybrid":
-        from fleetsim.powertrain.series_hybrid.fleet import SeriesHybridFleetPowertrain  # type: ignore[import-not-found]
+        from fleetsim.powertrain.series_hybrid.fleet import SeriesHybridFleetPowertrain
 
-        return SeriesHybridFleetPowertrain.from_spec(vehicle)
+        return SeriesHybridFleetPowertrain.from_spec(vehicle, farm=farm, draft_factors=draft_factors)
     raise ValueError(f"unknown powertrain {vehicle.powertrain!r}")

@@ -91,7 +91,7 @@ def run_scenario_year(
     n = vehicle.count
     ledger = Ledger(n)
     env = FleetEnv(ledger)
-    powertrain = make_powertrain(vehicle)
+    powertrain = make_powertrain(vehicle, farm, draft_factors)
     ops = field_operations(farm, vehicle, draft_factors)
     trips = road_trips(farm, vehicle)
 
