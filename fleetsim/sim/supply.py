@@ -72,6 +72,12 @@ class ChargerBank(FifoPool):
         self.busy[slot] = False
         self.release(slot)
 
+    def check(self, what: str = "charger") -> None:
+        """Every unit is either busy or free, never both or neither."""
+        n_busy = sum(self.busy)
+        if n_busy + len(self.free) != len(self.busy):
+            raise InvariantError(f"{what} count broken: {n_busy} busy + {len(self.free)} free ≠ {len(self.busy)}")
+
 
 class _Queueing:
     """Shared queue bookkeeping: the vehicle is in ``charge_queue`` only while it really waits."""
@@ -89,6 +95,16 @@ class _Queueing:
         unit = yield got
         self.ledger.leave_queue()
         return unit
+
+    def _serve(self, vehicle, bank: ChargerBank, hours: float):
+        """Queue for a unit of ``bank`` (the wait is booked), hold it ``hours`` in state ``charge``, give it back."""
+        env = self.env
+        arrived = env.now
+        slot = bank.take((yield from self._wait(vehicle, bank.acquire())))
+        self.ledger.record_wait(env.now - arrived)
+        self.ledger.set_state(vehicle.id, "charge", env.now)
+        yield env.timeout(hours)
+        bank.give_back(slot)
 
 
 class ConductiveCharging(_Queueing):
@@ -108,18 +124,12 @@ class ConductiveCharging(_Queueing):
         return (self.full.battery_kwh - store.battery_kwh) * self.h_per_kwh
 
     def replenish(self, vehicle):
-        env = self.env
-        arrived = env.now
-        slot = self.chargers.take((yield from self._wait(vehicle, self.chargers.acquire())))
-        self.ledger.record_wait(env.now - arrived)
-        self.ledger.set_state(vehicle.id, "charge", env.now)
         need = self.full.battery_kwh - vehicle.store.battery_kwh
-        yield env.timeout(need * self.h_per_kwh)
+        yield from self._serve(vehicle, self.chargers, need * self.h_per_kwh)
         vehicle.store = self.full
         self.ledger.battery_charged_kwh += need
         self.ledger.grid_kwh += need * self.grid_per_kwh
         self.ledger.accounts[vehicle.id].charges += 1
-        self.chargers.give_back(slot)
 
     def initial_energy(self, n_vehicles: int) -> Store:
         return Store(battery_kwh=self.full.battery_kwh * n_vehicles)
@@ -128,9 +138,7 @@ class ConductiveCharging(_Queueing):
         return Store(battery_kwh=sum(v.store.battery_kwh for v in vehicles))
 
     def check(self, vehicles) -> None:
-        n_busy = sum(self.chargers.busy)
-        if n_busy + len(self.chargers.free) != len(self.chargers.busy):
-            raise InvariantError(f"charger count broken: {n_busy} busy + {len(self.chargers.free)} free ≠ {len(self.chargers.busy)}")
+        self.chargers.check("charger")
 
 
 @dataclass
@@ -220,6 +228,7 @@ class BatteryExchange(_Queueing):
         return Store(battery_kwh=total)
 
     def check(self, vehicles) -> None:
+        self.chargers.check("charger")
         ids = [v.battery.id for v in vehicles] + [b.id for b in self.store_full.free] + list(self.charging)
         if len(ids) != self.n_total or len(set(ids)) != self.n_total:
             raise InvariantError(
@@ -243,17 +252,11 @@ class DieselPump(_Queueing):
         return (self.full.fuel_l - store.fuel_l) * self.h_per_l
 
     def replenish(self, vehicle):
-        env = self.env
-        arrived = env.now
-        slot = self.pumps.take((yield from self._wait(vehicle, self.pumps.acquire())))
-        self.ledger.record_wait(env.now - arrived)
-        self.ledger.set_state(vehicle.id, "charge", env.now)
         litres = self.full.fuel_l - vehicle.store.fuel_l
-        yield env.timeout(litres * self.h_per_l)
+        yield from self._serve(vehicle, self.pumps, litres * self.h_per_l)
         vehicle.store = self.full
         self.ledger.fuel_refuelled_l += litres
         self.ledger.accounts[vehicle.id].refuels += 1
-        self.pumps.give_back(slot)
 
     def initial_energy(self, n_vehicles: int) -> Store:
         return Store(fuel_l=self.full.fuel_l * n_vehicles)
@@ -262,7 +265,7 @@ class DieselPump(_Queueing):
         return Store(fuel_l=sum(v.store.fuel_l for v in vehicles))
 
     def check(self, vehicles) -> None:
-        return None
+        self.pumps.check("pump")
 
 
 def make_supply(env, spec, ledger: Ledger, powertrain: Powertrain, n_vehicles: int):

@@ -46,16 +46,12 @@ class PumpAndCharger(_Queueing):
     def replenish(self, vehicle):
         env, ledger = self.env, self.ledger
         account = ledger.accounts[vehicle.id]
-        arrived = env.now
-        slot = self.pumps.take((yield from self._wait(vehicle, self.pumps.acquire())))
-        ledger.record_wait(env.now - arrived)  # the pump wait: a hybrid never waits for a charger
-        ledger.set_state(vehicle.id, "charge", env.now)
         litres = self.full.fuel_l - vehicle.store.fuel_l
-        yield env.timeout(litres * self.h_per_l)
+        # the pump wait is the booked wait: a hybrid never waits for a charger
+        yield from self._serve(vehicle, self.pumps, litres * self.h_per_l)
         vehicle.store = Store(battery_kwh=vehicle.store.battery_kwh, fuel_l=self.full.fuel_l)
         ledger.fuel_refuelled_l += litres
         account.refuels += 1
-        self.pumps.give_back(slot)
 
         need = self.full.battery_kwh - vehicle.store.battery_kwh
         if need > MIN_CHARGE_KWH and self.chargers.free and not self.chargers.waiting:
@@ -74,9 +70,7 @@ class PumpAndCharger(_Queueing):
         return Store(battery_kwh=sum(v.store.battery_kwh for v in vehicles), fuel_l=sum(v.store.fuel_l for v in vehicles))
 
     def check(self, vehicles) -> None:
-        for what, bank in (("pump", self.pumps), ("charger", self.chargers)):
-            n_busy = sum(bank.busy)
-            if n_busy + len(bank.free) != len(bank.busy):
-                raise InvariantError(f"{what} count broken: {n_busy} busy + {len(bank.free)} free ≠ {len(bank.busy)}")
+        self.pumps.check("pump")
+        self.chargers.check("charger")
         if self.chargers.waiting:
             raise InvariantError(f"{len(self.chargers.waiting)} hybrids queued for a charger; they must never wait for one")
