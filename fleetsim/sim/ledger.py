@@ -98,6 +98,9 @@ class Ledger:
         end[:-1] = start[1:]
         last = np.r_[veh[1:] != veh[:-1], True]
         end[last] = self.end_h
+        # a run cut by the season end may hold a planned state change beyond it
+        start = np.minimum(start, self.end_h)
+        end = np.minimum(end, self.end_h)
         keep = end > start  # a state entered at the very end of the run lasted no time
         return veh[keep], rec[keep, 1].astype(int), start[keep], end[keep]
 

@@ -125,6 +125,8 @@ def run_scenario_year(
     env.run(until=stop)
     stop_h = min(env.now, end_h)
     ledger.close(stop_h)
+    for tr in tractors:
+        tr.close(stop_h)
 
     check_invariants(ledger, tasks, tractors, supply, n)
     return _records(farm, system, season, soil, ledger, tasks, periods, tractors, stop_h, env.events_scheduled)

@@ -162,6 +162,7 @@ class BatteryExchange(_Queueing):
         self.n_total = n_vehicles + self.n_station
         self.store_full = FifoPool(env, (Battery(n_vehicles + i, self.full) for i in range(self.n_station)))
         self.charging: dict[int, Battery] = {}
+        self.swapping: dict[int, Battery] = {}  # full batteries being fitted to a vehicle
         self.stations = None if spec.swap_stations == "unlimited" else FifoPool(env, range(int(spec.swap_stations)))
         self.swap_h = spec.swap_time_min / 60.0
         self.h_per_kwh = float(charge_time_h(1.0, spec.charger_power_kw, spec.charger_efficiency))
@@ -182,7 +183,9 @@ class BatteryExchange(_Queueing):
         battery = yield from self._wait(vehicle, self.store_full.acquire())
         self.ledger.record_wait(env.now - arrived)
         self.ledger.set_state(vehicle.id, "charge", env.now)
+        self.swapping[battery.id] = battery
         yield env.timeout(self.swap_h)
+        del self.swapping[battery.id]
         old = vehicle.battery
         old.store = vehicle.store
         vehicle.battery = battery
@@ -225,15 +228,17 @@ class BatteryExchange(_Queueing):
         total = sum(v.store.battery_kwh for v in vehicles)
         total += sum(b.store.battery_kwh for b in self.store_full.free)
         total += sum(b.store.battery_kwh for b in self.charging.values())
+        total += sum(b.store.battery_kwh for b in self.swapping.values())
         return Store(battery_kwh=total)
 
     def check(self, vehicles) -> None:
         self.chargers.check("charger")
-        ids = [v.battery.id for v in vehicles] + [b.id for b in self.store_full.free] + list(self.charging)
+        ids = [v.battery.id for v in vehicles] + [b.id for b in self.store_full.free] + list(self.charging) + list(self.swapping)
         if len(ids) != self.n_total or len(set(ids)) != self.n_total:
             raise InvariantError(
                 f"battery count not conserved: {len(ids)} batteries found ({len(set(ids))} distinct), "
-                f"{self.n_total} in the system ({len(vehicles)} vehicles + {self.n_station} at the station)"
+                f"{self.n_total} in the system ({len(vehicles)} vehicles + {self.n_station} at the station; "
+                f"{len(self.charging)} charging, {len(self.swapping)} being fitted)"
             )
 
 

@@ -56,6 +56,7 @@ class Tractor:
         self.store: Store = powertrain.full_store()
         self._full = self.store
         self.battery = None  # set by a battery-exchange supply
+        self._run: tuple | None = None  # (task, start_h, rate, run_h) while working or driving home
         self.window_day = -1
         self.window_end_h = -math.inf
         self.process = env.process(self.run())
@@ -127,13 +128,16 @@ class Tractor:
                 ledger.set_state(vid, "field_work", start)
                 ledger.set_state(vid, "transport", start + run_h)
                 task.join(rate, start + run_h, self.process)
+                self._run = (task, start, rate, run_h)
                 try:
                     yield env.timeout(run_h + trip.time_h)
                     worked_h = run_h
                 except simpy.Interrupt:  # the fleet completed the field-task
                     worked_h = env.now - start
+                    self._run = (task, start, rate, worked_h)
                     ledger.move_last(vid, env.now)
                     yield env.timeout(trip.time_h)
+                self._run = None
                 wheel = op.field_power_kw * worked_h
                 self._draw(wheel, task.defn.operation)
                 ops = account.wheel_field_kwh
@@ -164,6 +168,25 @@ class Tractor:
         if full:
             task.run_limit_h = run_h
         return run_h
+
+    def close(self, end_h: float) -> None:
+        """Book the field work of a run cut by the season end: the area and field energy up to ``end_h``.
+
+        The energy of a road trip in progress at the season end is not booked (nor drawn from the store), so the
+        energy balance stays exact; the area worked is what the task has lost, so the area balance does too.
+        """
+        if self._run is None:
+            return
+        task, start, rate, run_h = self._run
+        worked_h = max(0.0, min(end_h, start + run_h) - start)
+        op = task.op
+        wheel = op.field_power_kw * worked_h
+        self._draw(wheel, task.defn.operation)
+        account = self.ledger.accounts[self.id]
+        account.wheel_field_kwh[task.defn.operation] = account.wheel_field_kwh.get(task.defn.operation, 0.0) + wheel
+        account.field_area_ha += rate * worked_h
+        account.runs += 1
+        self._run = None
 
     def _draw(self, wheel_kwh: float, operation: str | None) -> None:
         self.store, draw = self.powertrain.draw(self.store, wheel_kwh, operation)

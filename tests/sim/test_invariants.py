@@ -43,14 +43,16 @@ def scenarios(draw):
     # weather: blocks of 6 h workable or not
     blocks = draw(st.lists(st.booleans(), min_size=N_HOURS // 6, max_size=N_HOURS // 6))
     mask = np.repeat(np.array(blocks, dtype=bool), 6)
-    return fields, slots, sysd, mask
+    # often cut the season short, so that runs, charges and swaps are interrupted by the season end
+    season_end_h = draw(st.one_of(st.none(), st.floats(2.0, 120.0)))
+    return fields, slots, sysd, mask, season_end_h
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(scenarios())
 def test_random_scenarios_keep_their_invariants(case):
-    fields, slots, sysd, mask = case
-    farm = tiny_farm(fields=fields, slots=slots)
+    fields, slots, sysd, mask, season_end_h = case
+    farm = tiny_farm(fields=fields, slots=slots, season_end_h=season_end_h)
     season = WeatherSeason("h", 2001, "03-16", np.zeros(N_HOURS), np.full(12, 8.0), np.full(12, 0.5), 30.0)
     # spare_batteries 0 with one vehicle is a valid (if slow) system: the vehicle waits for its own battery
     res = run_scenario_year(farm, system(sysd), season, soil=soil_from_mask(mask))
