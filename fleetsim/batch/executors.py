@@ -1,0 +1,135 @@
+"""Executors (SPEC §14): the same chunk function run serially, on a local process pool, or on dask.distributed.
+
+Every executor yields :class:`~fleetsim.batch.worker.ChunkResult` objects as chunks finish (in any order); the
+driver stores them. Results do not depend on the executor: each scenario-year is a pure function of its specs, its
+season and its own seed, and the store writes the final tables in canonical order.
+"""
+
+from __future__ import annotations
+
+import logging
+import multiprocessing
+import os
+from collections.abc import Iterator, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from typing import Literal, Protocol
+
+from fleetsim.batch.worker import BatchContext, ChunkResult, init_worker, run_chunk, run_chunk_in_worker, run_chunk_remote
+from fleetsim.exceptions import FleetsimError
+
+log = logging.getLogger(__name__)
+
+ExecutorName = Literal["serial", "local", "dask"]
+EXECUTORS: tuple[str, ...] = ("serial", "local", "dask")
+
+
+class Executor(Protocol):
+    name: str
+    workers: int
+
+    def run(self, ctx: BatchContext, chunks: Sequence[Sequence[int]]) -> Iterator[ChunkResult]:
+        """Run every chunk (a sequence of ``order`` numbers); yield results as they finish."""
+        ...
+
+
+class SerialExecutor:
+    """In this process, one chunk after the other."""
+
+    name = "serial"
+    workers = 1
+
+    def run(self, ctx: BatchContext, chunks: Sequence[Sequence[int]]) -> Iterator[ChunkResult]:
+        for orders in chunks:
+            yield run_chunk(ctx, orders)
+
+
+class LocalExecutor:
+    """A process pool over ``workers`` processes (default: all cores); the context is sent once per process.
+
+    Workers are forked from a *forkserver* that has imported the simulation once (a clean single-threaded
+    process: nothing of the driver's threads or open files leaks into them, and each worker starts in milliseconds
+    instead of re-importing numpy, pandas and pyarrow).
+    """
+
+    name = "local"
+
+    def __init__(self, workers: int | None = None) -> None:
+        self.workers = max(1, workers or os.cpu_count() or 1)
+
+    def run(self, ctx: BatchContext, chunks: Sequence[Sequence[int]]) -> Iterator[ChunkResult]:
+        if not chunks:
+            return
+        n = min(self.workers, len(chunks))
+        pool = ProcessPoolExecutor(max_workers=n, mp_context=_mp_context(), initializer=init_worker, initargs=(ctx,))
+        try:
+            futures = [pool.submit(run_chunk_in_worker, tuple(orders)) for orders in chunks]
+            for fut in as_completed(futures):
+                yield fut.result()
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
+
+
+class DaskExecutor:
+    """Tasks on a ``dask.distributed`` scheduler at ``address``, or on a LocalCluster of ``workers`` processes.
+
+    The context is scattered to every worker once (``broadcast=True``); each task carries only its order numbers.
+    """
+
+    name = "dask"
+
+    def __init__(self, address: str | None = None, workers: int | None = None) -> None:
+        self.address = address
+        self.workers = max(1, workers or os.cpu_count() or 1)
+
+    def run(self, ctx: BatchContext, chunks: Sequence[Sequence[int]]) -> Iterator[ChunkResult]:
+        if not chunks:
+            return
+        try:
+            from distributed import Client, LocalCluster
+            from distributed import as_completed as dask_completed
+        except ImportError as exc:  # pragma: no cover - dask is an optional dependency
+            raise FleetsimError("--executor dask needs dask.distributed: pip install 'fleetsim[dask]'") from exc
+        cluster = None
+        if self.address:
+            try:
+                client = Client(self.address, timeout="20s")
+            except OSError as exc:
+                raise FleetsimError(f"cannot reach the Dask scheduler at {self.address!r}: {exc}") from exc
+        else:
+            cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1, processes=True, dashboard_address=None)
+            client = Client(cluster)
+        try:
+            ctx_future = client.scatter(ctx, broadcast=True, hash=False)
+            futures = [client.submit(run_chunk_remote, ctx_future, tuple(orders), pure=False) for orders in chunks]
+            for fut in dask_completed(futures):
+                result = fut.result()
+                fut.release()
+                yield result
+        finally:
+            client.cancel(locals().get("futures", []))
+            client.close()
+            if cluster is not None:
+                cluster.close()
+
+
+def _mp_context() -> multiprocessing.context.BaseContext:
+    if "forkserver" in multiprocessing.get_all_start_methods():
+        mp = multiprocessing.get_context("forkserver")
+        mp.set_forkserver_preload(list(PRELOAD))
+        return mp
+    return multiprocessing.get_context("spawn")  # pragma: no cover - platforms without fork (Windows)
+
+
+#: Modules the forkserver imports once, before forking workers.
+PRELOAD = ("fleetsim.batch.worker", "fleetsim.sim.scenario")
+
+
+def make_executor(name: str, *, workers: int | None = None, scheduler: str | None = None) -> Executor:
+    """The executor called ``name`` (``serial``, ``local`` or ``dask``)."""
+    if name == "serial":
+        return SerialExecutor()
+    if name == "local":
+        return LocalExecutor(workers)
+    if name == "dask":
+        return DaskExecutor(scheduler, workers)
+    raise ValueError(f"unknown executor {name!r}: allowed are {', '.join(EXECUTORS)}")

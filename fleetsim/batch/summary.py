@@ -1,0 +1,83 @@
+"""summary.csv (SPEC §13.1): per system and sweep point, statistics over seasons and replicates.
+
+Columns: the key columns (``system`` and one per swept path), ``n_seasons`` (seasons with at least one ``ok`` run),
+``n_runs`` (``ok`` runs: seasons × replicates), ``n_errors``, ``n_complete``; for ``t_d_days`` and
+``t_spring_days``: ``_mean``, ``_median``, ``_std`` (sample standard deviation, ddof = 1), ``_p10``, ``_p90``
+(linear interpolation); then ``_mean`` of the per-vehicle state days, the energy and the unfinished area. Error rows
+count only in ``n_errors``; a NaN metric (e.g. T_spring of a season whose spring never ended) is left out of its
+statistics.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pandas as pd
+
+#: Metrics with the full set of statistics.
+DISTRIBUTED = ("t_d_days", "t_spring_days")
+#: Metrics summarised by their mean.
+MEANS = (
+    "field_work_days", "transport_days", "charge_days", "charge_queue_days", "weather_days", "rest_days",
+    "idle_days", "grid_energy_kwh", "diesel_l", "wheel_energy_kwh", "unfinished_ha", "hours_per_ha",
+)
+
+
+def summarise(runs: pd.DataFrame, swept: Sequence[str]) -> pd.DataFrame:
+    """The summary table of ``runs`` (as read from runs.parquet), in the order systems and points appear."""
+    keys = ["system", *swept]
+    rows = []
+    if runs.empty:
+        cols = [*keys, "n_seasons", "n_runs", "n_errors", "n_complete"]
+        cols += [f"{m}_{s}" for m in DISTRIBUTED for s in ("mean", "median", "std", "p10", "p90")]
+        cols += [f"{m}_mean" for m in MEANS]
+        return pd.DataFrame(columns=cols)
+    for key, g in runs.groupby(keys, sort=False, dropna=False):
+        key = key if isinstance(key, tuple) else (key,)
+        ok = g[g["status"] == "ok"]
+        row: dict[str, object] = dict(zip(keys, key))
+        row["n_seasons"] = int(ok["season"].nunique())
+        row["n_runs"] = len(ok)
+        row["n_errors"] = int((g["status"] != "ok").sum())
+        row["n_complete"] = int(ok["complete"].astype(bool).sum())
+        for m in DISTRIBUTED:
+            x = ok[m].to_numpy(dtype=float)
+            x = x[~np.isnan(x)]
+            row[f"{m}_mean"] = float(x.mean()) if x.size else np.nan
+            row[f"{m}_median"] = float(np.median(x)) if x.size else np.nan
+            row[f"{m}_std"] = float(x.std(ddof=1)) if x.size > 1 else np.nan
+            row[f"{m}_p10"] = float(np.percentile(x, 10)) if x.size else np.nan
+            row[f"{m}_p90"] = float(np.percentile(x, 90)) if x.size else np.nan
+        for m in MEANS:
+            x = ok[m].to_numpy(dtype=float) if m in ok else np.array([])
+            x = x[~np.isnan(x)]
+            row[f"{m}_mean"] = float(x.mean()) if x.size else np.nan
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def format_table(summary: pd.DataFrame, swept: Sequence[str], *, max_rows: int = 40) -> str:
+    """The study's Table 4 style: mean, median and std of T_D and T_spring per system (and sweep point)."""
+    head = ["system", *swept, "n", "T_D mean [d]", "T_D median [d]", "T_D std [d]",
+            "T_spring mean [d]", "T_spring median [d]", "T_spring std [d]"]
+    body: list[list[str]] = []
+    for _, r in summary.head(max_rows).iterrows():
+        cells = [str(r["system"])]
+        for p in swept:
+            v = r[p]
+            cells.append("–" if v is None or (isinstance(v, float) and np.isnan(v)) else f"{v:g}" if isinstance(v, float) else str(v))
+        cells.append(str(r["n_runs"]) + (f" ({r['n_errors']} err)" if r["n_errors"] else ""))
+        for m in DISTRIBUTED:
+            for s in ("mean", "median", "std"):
+                v = r[f"{m}_{s}"]
+                cells.append("–" if np.isnan(v) else f"{v:.1f}")
+        body.append(cells)
+    widths = [max(len(h), *(len(b[i]) for b in body)) if body else len(h) for i, h in enumerate(head)]
+    lines = ["  ".join(h.rjust(w) if i else h.ljust(w) for i, (h, w) in enumerate(zip(head, widths)))]
+    lines.append("  ".join("-" * w for w in widths))
+    for b in body:
+        lines.append("  ".join(c.rjust(w) if i else c.ljust(w) for i, (c, w) in enumerate(zip(b, widths))))
+    if len(summary) > max_rows:
+        lines.append(f"… {len(summary) - max_rows} more rows in summary.csv")
+    return "\n".join(lines)

@@ -1,0 +1,106 @@
+"""``fleetsim run EXPERIMENT``: run an experiment's scenario-years and write the results store (SPEC §13, §14)."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import logging
+import sys
+from pathlib import Path
+from typing import Any
+
+from fleetsim.exceptions import ConfigError
+
+log = logging.getLogger(__name__)
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = subparsers.add_parser(
+        "run",
+        help="run an experiment (systems × sweep points × seasons × replicates)",
+        description=(
+            "Run every scenario-year of an experiment file and write runs.parquet, vehicles.parquet, "
+            "tasks.parquet, states.parquet, summary.csv, manifest.json and figures into the output folder. "
+            "Finished scenario-years are stored as they finish; a run stopped part-way goes on with --resume "
+            "(the default). The experiment is checked before anything is written."
+        ),
+    )
+    p.add_argument("experiment", type=Path, metavar="EXPERIMENT", help="experiment file (experiments/*.yaml)")
+    p.add_argument("--out", type=Path, metavar="DIR", help="output folder (default: the file's 'out', else results/<name>)")
+    p.add_argument("--weather", type=Path, metavar="DATASET_DIR", help="a weather dataset folder replacing the experiment's")
+    p.add_argument("--seasons", metavar="A-B|A,B,…|N", help="seasons replacing the experiment's: a range, a list, 'all', "
+                   "or a number of synthetic seasons (generated on the fly beyond the dataset's)")
+    p.add_argument("--workers", type=int, metavar="N", help="worker processes (default: all cores; 1 runs serially)")
+    p.add_argument("--executor", choices=("serial", "local", "dask"), default="local",
+                   help="serial, a local process pool (default), or dask.distributed")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler address, e.g. tcp://host:8786 (default with "
+                   "--executor dask: a local cluster of --workers processes)")
+    p.add_argument("--resume", action=argparse.BooleanOptionalAction, default=True,
+                   help="skip scenario-years already stored in the output folder (default); --no-resume starts afresh")
+    p.add_argument("--quiet", action="store_true", help="no progress bar and no table")
+    p.add_argument("--no-figures", action="store_true", help="do not draw figures")
+    p.set_defaults(func=run_command)
+
+
+def run_command(args: argparse.Namespace) -> int:
+    from fleetsim.config.load import read_yaml
+
+    if args.workers is not None and args.workers < 1:
+        raise ConfigError("command line", "--workers", args.workers, "a whole number ≥ 1")
+    if args.scheduler and args.executor != "dask":
+        raise ConfigError("command line", "--scheduler", args.scheduler, "only with --executor dask")
+    data = read_yaml(args.experiment)
+    if data.get("kind") == "series_hybrid_sizing":
+        return _sizing(args, data)
+
+    from fleetsim.batch import plan_batch, run_batch
+    from fleetsim.batch.summary import format_table
+    from fleetsim.batch.synth_cache import parse_seasons_option
+
+    seasons = parse_seasons_option(args.seasons) if args.seasons is not None else None
+    plan = plan_batch(args.experiment, out=args.out, weather=args.weather, seasons=seasons, resume=args.resume)
+    outcome = run_batch(plan, executor=args.executor, workers=args.workers, scheduler=args.scheduler,
+                        progress=not args.quiet)
+    out = outcome.out_dir
+    if not args.quiet:
+        print(f"{plan.experiment.name}: {outcome.n_total} scenario-years ({outcome.n_ok} ok, {outcome.n_error} error"
+              f"{', ' + str(outcome.n_resumed) + ' resumed' if outcome.n_resumed else ''}) in {outcome.wall_s:.1f} s → {out}")
+        print(format_table(outcome.summary, plan.swept))
+    if outcome.n_error:
+        print(f"fleetsim: {outcome.n_error} scenario-year(s) failed: see the 'error' column of {out / 'runs.parquet'}",
+              file=sys.stderr)
+    if outcome.status == "interrupted":
+        print(f"fleetsim: interrupted; finished scenario-years are kept: run again to resume ({out})", file=sys.stderr)
+        return 130
+    if not args.no_figures:
+        return _figures(out, args.quiet)
+    return 0
+
+
+def _figures(out: Path, quiet: bool) -> int:
+    try:
+        report = importlib.import_module("fleetsim.report")
+        make_report = report.make_report
+    except (ImportError, AttributeError):
+        log.info("fleetsim.report.make_report is not available: no figures")
+        return 0
+    try:
+        paths = make_report(out)
+    except Exception as exc:  # noqa: BLE001 - the results are stored; say what failed and exit non-zero
+        print(f"fleetsim: the figures failed ({type(exc).__name__}: {exc}); the results in {out} are complete",
+              file=sys.stderr)
+        return 1
+    if not quiet and paths:
+        print(f"{len(paths)} figure(s) in {Path(paths[0]).parent}")
+    return 0
+
+
+def _sizing(args: argparse.Namespace, data: dict[str, Any]) -> int:
+    """``kind: series_hybrid_sizing``: PE2024's sizing search (SPEC §12.3), run by its own module, which resolves
+    the output folder (``--out``, else the file's ``out``, else ``results/<name>``) and writes its own files."""
+    module = importlib.import_module("fleetsim.powertrain.series_hybrid.experiment")
+    summary = module.run_sizing_experiment(args.experiment, args.out, workers=args.workers, progress=not args.quiet)
+    if not args.quiet and summary is not None:
+        print(json.dumps(summary, indent=2, default=str) if isinstance(summary, dict) else summary)
+    return 0
