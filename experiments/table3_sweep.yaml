@@ -16,6 +16,8 @@ weather: weather/uppsala
 seasons: all
 replicates: 1
 seed: 20200317
+# Every state change of 56 550 scenario-years would be ~4.5 GB: this sweep keeps runs, vehicles and tasks only.
+states: false
 
 systems:
   - name: CC

@@ -124,6 +124,7 @@ def plan_batch(
         token=chash,
         seed=spec.seed,
         draft_spread=spec.draft_spread,
+        keep_states=spec.states,
         swept=swept,
         sweep_types=types,
         points={(p.system_index, p.point_index): p for p in points},

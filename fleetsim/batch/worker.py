@@ -81,6 +81,7 @@ class BatchContext:
     token : the experiment's config hash (names the context in a worker's caches).
     seed : the experiment seed (SPEC §2).
     draft_spread : draw a draft factor per operation within the ASAE range for each scenario-year (SPEC §5).
+    keep_states : keep every state change (``states.parquet``); large sweeps may leave it out.
     swept : the swept config paths (one key column each).
     sweep_types : the Arrow type of each swept column.
     points : every sweep point, keyed by (system_index, point_index).
@@ -91,6 +92,7 @@ class BatchContext:
     token: str
     seed: int
     draft_spread: bool
+    keep_states: bool
     swept: tuple[str, ...]
     sweep_types: tuple[pa.DataType, ...]
     points: Mapping[tuple[int, int], SweepPoint]
@@ -175,7 +177,8 @@ def run_chunk(ctx: BatchContext, orders: Sequence[int]) -> ChunkResult:
             runs.append(row)
             vehicles.append((sc, res.vehicles))
             tasks.append((sc, res.tasks))
-            states.append((sc, res.states))
+            if ctx.keep_states:
+                states.append((sc, res.states))
             n_ok += 1
     scs = [ctx.scenarios[o] for o in orders]
     tables = {

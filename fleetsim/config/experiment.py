@@ -53,6 +53,7 @@ class ExperimentSpec(Spec):
     replicates: Annotated[int, Field(ge=1, le=10000)] = 1
     seed: Annotated[int, Field(ge=0)] = 20200317
     draft_spread: bool = False
+    states: bool = True  # write states.parquet (every state change: ~6600 rows per scenario-year)
     out: str | None = None
     systems: tuple[SystemSpec, ...] = Field(min_length=1)
     sweep: SweepSpec | None = None
