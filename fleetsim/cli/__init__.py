@@ -11,7 +11,7 @@ from collections.abc import Sequence
 from fleetsim import __version__
 from fleetsim.exceptions import FleetsimError
 
-#: Sub-command modules, each exposing ``register(subparsers)``; a module may be absent while being built.
+#: Sub-command modules, each exposing ``register(subparsers)``.
 _COMMAND_MODULES = ("run", "weather", "report", "bench")
 
 
@@ -29,13 +29,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
     for name in _COMMAND_MODULES:
-        try:
-            module = importlib.import_module(f"fleetsim.cli.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name == f"fleetsim.cli.{name}":
-                continue
-            raise
-        module.register(sub)
+        importlib.import_module(f"fleetsim.cli.{name}").register(sub)
     return parser
 
 
