@@ -8,12 +8,11 @@ the energy balance of every run.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+from typing import NamedTuple, Protocol, runtime_checkable
 
 
-@dataclass(frozen=True, slots=True)
-class Store:
+# Named tuples rather than frozen dataclasses: they are made three times per field run on the DES's hot path.
+class Store(NamedTuple):
     """The contents of a vehicle's on-board energy store above its reserve.
 
     battery_kwh : usable battery energy above θ_min [kWh] (0 for diesel)
@@ -24,8 +23,7 @@ class Store:
     fuel_l: float = 0.0
 
 
-@dataclass(frozen=True, slots=True)
-class Draw:
+class Draw(NamedTuple):
     """What delivering some wheel energy took from the store."""
 
     battery_kwh: float = 0.0

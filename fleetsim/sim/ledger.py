@@ -15,6 +15,7 @@ from fleetsim.exceptions import InvariantError
 
 STATES: tuple[str, ...] = ("idle", "rest", "weather", "transport", "field_work", "charge_queue", "charge")
 STATE_INDEX = {s: i for i, s in enumerate(STATES)}
+IDLE, REST, WEATHER, TRANSPORT, FIELD_WORK, CHARGE_QUEUE, CHARGE = range(len(STATES))
 
 
 @dataclass
@@ -51,8 +52,9 @@ class Ledger:
         self.queue_length_max = 0
         self.end_h: float | None = None
 
-    def set_state(self, vehicle: int, state: str, t_h: float) -> None:
-        idx = STATE_INDEX[state]
+    def set_state(self, vehicle: int, state: str | int, t_h: float) -> None:
+        """The vehicle enters ``state`` (a name of :data:`STATES` or its index) at ``t_h``."""
+        idx = state if state.__class__ is int else STATE_INDEX[state]
         if self.current[vehicle] != idx:
             self.current[vehicle] = idx
             last = self._last[vehicle]

@@ -17,7 +17,7 @@ from fleetsim.config.schema import BatteryExchangeSpec, ConductiveChargingSpec, 
 from fleetsim.exceptions import InvariantError
 from fleetsim.physics.energy import charge_time_h, grid_energy_kwh, refuel_time_h
 from fleetsim.powertrain.base import Powertrain, Store
-from fleetsim.sim.ledger import Ledger
+from fleetsim.sim.ledger import CHARGE, CHARGE_QUEUE, Ledger
 
 
 class FifoPool:
@@ -90,7 +90,7 @@ class _Queueing:
         if not isinstance(got, simpy.Event):
             return got
         t0 = self.env.now
-        self.ledger.set_state(vehicle.id, "charge_queue", t0)
+        self.ledger.set_state(vehicle.id, CHARGE_QUEUE, t0)
         self.ledger.enter_queue()
         unit = yield got
         self.ledger.leave_queue()
@@ -98,11 +98,17 @@ class _Queueing:
 
     def _serve(self, vehicle, bank: ChargerBank, hours: float):
         """Queue for a unit of ``bank`` (the wait is booked), hold it ``hours`` in state ``charge``, give it back."""
-        env = self.env
+        env, ledger = self.env, self.ledger
+        got = bank.acquire()
         arrived = env.now
-        slot = bank.take((yield from self._wait(vehicle, bank.acquire())))
-        self.ledger.record_wait(env.now - arrived)
-        self.ledger.set_state(vehicle.id, "charge", env.now)
+        if isinstance(got, simpy.Event):  # (the wait of _wait, inlined: this is the DES's hottest path)
+            ledger.set_state(vehicle.id, CHARGE_QUEUE, arrived)
+            ledger.enter_queue()
+            got = yield got
+            ledger.leave_queue()
+        slot = bank.take(got)
+        ledger.record_wait(env.now - arrived)
+        ledger.set_state(vehicle.id, CHARGE, env.now)
         yield env.timeout(hours)
         bank.give_back(slot)
 
@@ -182,7 +188,7 @@ class BatteryExchange(_Queueing):
             station = yield from self._wait(vehicle, self.stations.acquire())
         battery = yield from self._wait(vehicle, self.store_full.acquire())
         self.ledger.record_wait(env.now - arrived)
-        self.ledger.set_state(vehicle.id, "charge", env.now)
+        self.ledger.set_state(vehicle.id, CHARGE, env.now)
         self.swapping[battery.id] = battery
         yield env.timeout(self.swap_h)
         del self.swapping[battery.id]

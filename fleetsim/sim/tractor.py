@@ -17,7 +17,7 @@ import simpy
 from fleetsim.exceptions import PhysicsError
 from fleetsim.physics.road import RoadTrip
 from fleetsim.powertrain.base import Powertrain, Store
-from fleetsim.sim.ledger import Ledger
+from fleetsim.sim.ledger import FIELD_WORK, IDLE, REST, TRANSPORT, WEATHER, Ledger
 
 #: A field run shorter than this is not started (a manned window too short to reach the field and work).
 MIN_RUN_H = 1e-9
@@ -86,7 +86,7 @@ class Tractor:
         while True:
             task = disp.task_for(vid)
             if task is None:
-                ledger.set_state(vid, "idle", env.now)
+                ledger.set_state(vid, IDLE, env.now)
                 if disp.finished:
                     return
                 yield disp.changed
@@ -94,12 +94,12 @@ class Tractor:
             if manned:
                 rest_until = self._manned_gate()
                 if rest_until is not None:
-                    ledger.set_state(vid, "rest", env.now)
+                    ledger.set_state(vid, REST, env.now)
                     yield env.timeout(rest_until - env.now)
                     continue
             t_ok = task.workability.next_workable_time_h(env.now)
             if t_ok > env.now:
-                ledger.set_state(vid, "weather", env.now)
+                ledger.set_state(vid, WEATHER, env.now)
                 if math.isinf(t_ok):
                     yield disp.changed
                 else:
@@ -113,20 +113,20 @@ class Tractor:
                 self._open_window()
                 run_h = min(run_h, self._window_run_h(trip, op.field_power_kw, task.defn.operation))
                 if run_h <= MIN_RUN_H:
-                    ledger.set_state(vid, "rest", env.now)
+                    ledger.set_state(vid, REST, env.now)
                     yield env.timeout(math.floor(env.now / 24.0) * 24.0 + 24.0 - env.now)
                     continue
 
             # (4) to the field (its energy is drawn with the way back, once home)
-            ledger.set_state(vid, "transport", env.now)
+            ledger.set_state(vid, TRANSPORT, env.now)
             yield env.timeout(trip.time_h)
             # (5) field work, unless the task was finished by the others meanwhile, and (6) back to the farm:
             # one timeout for both — the task knows when this vehicle leaves and interrupts it if done earlier
             if task.completed_h is None:
                 rate = op.work_rate_ha_per_h
                 start = env.now
-                ledger.set_state(vid, "field_work", start)
-                ledger.set_state(vid, "transport", start + run_h)
+                ledger.set_state(vid, FIELD_WORK, start)
+                ledger.set_state(vid, TRANSPORT, start + run_h)
                 task.join(rate, start + run_h, self.process)
                 self._run = (task, start, rate, run_h)
                 try:
