@@ -51,6 +51,7 @@ class Ledger:
         self.queue_length = 0
         self.queue_length_max = 0
         self.end_h: float | None = None
+        self._table: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
 
     def set_state(self, vehicle: int, state: str | int, t_h: float) -> None:
         """The vehicle enters ``state`` (a name of :data:`STATES` or its index) at ``t_h``."""
@@ -87,10 +88,17 @@ class Ledger:
     # ------------------------------------------------------------------ results
     def close(self, end_h: float) -> None:
         self.end_h = end_h
+        self._table = None
 
     def state_table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(vehicle, state index, start_h, end_h) arrays of every state interval, ordered by vehicle and time."""
         assert self.end_h is not None, "close() the ledger first"
+        if self._table is not None:
+            return self._table
+        self._table = self._build_table()
+        return self._table
+
+    def _build_table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         rec = np.array(self.records, dtype=float).reshape(-1, 3)
         order = np.lexsort((np.arange(len(rec)), rec[:, 0]))
         rec = rec[order]
