@@ -12,6 +12,11 @@ both stencil points from a padded value array, a handful of (8, S) array operati
 minimum — no Python loop over the grid. The only SoC-dependent pieces (regeneration blocked at SoC ≥ 0.85,
 the all-electric penalty below SoC 0.5) split the grid into fixed regions.
 
+That numpy formulation (``backend="numpy"``, the reference) still pays ≈ 10 numpy calls of interpreter
+overhead per 1-s step. The default ``backend="numba"`` runs the whole backward recursion, the forward pass
+and the region-by-region band recursion as three compiled loops (``_dp_kernels``) that do the same
+floating-point operations in the same order, so both backends give identical costs and trajectories.
+
 Feasibility: infinite penalties are carried as a large finite number ``_BIG`` (interpolation never forms
 ``0 · ∞``). The exact band of SoC from which the rest of the cycle is feasible is computed first
 (:func:`_feasible_band`); next states outside it cost ``_BIG`` exactly, and grid points outside it take the
@@ -36,6 +41,8 @@ CONTROL_GEAR: np.ndarray = np.tile(np.arange(len(U2_VALUES)), len(U1_VALUES))  #
 _BIG: float = 1e20
 _INFEASIBLE_ABOVE: float = 1e10
 _SNAP: float = 1e-9  # a shift within this many grid steps of an integer is that integer (rounding noise)
+#: Implementations of the backward and forward passes (``solve_dp(backend=...)``).
+BACKENDS: tuple[str, ...] = ("numba", "numpy")
 
 
 @dataclass(frozen=True)
@@ -276,6 +283,7 @@ def solve_dp(
     settings: DPSettings | None = None,
     max_store_mb: float = 200.0,
     terminal_penalty_eur_per_kwh: float | None = None,
+    backend: str = "numba",
 ) -> DPResult:
     """Optimal (u1, u2) sequence of one cycle by backward DP, then its forward simulation.
 
@@ -316,12 +324,18 @@ def solve_dp(
     terminal_penalty_eur_per_kwh
         Price of the end-SoC deviation of the soft charge-sustaining form [€/kWh]. Steep prices make large
         interpolation errors near the end on coarse grids; the hard form is the default.
+    backend
+        ``"numba"`` (default): the backward recursion and the forward pass as compiled loops
+        (``_dp_kernels``); ``"numpy"``: the whole-grid numpy formulation, kept as the reference. Both give
+        the same numbers (the same floating-point operations in the same order).
 
     Returns
     -------
     DPResult
         ``feasible`` is False (and costs are ∞) when no admissible control sequence exists.
     """
+    if backend not in BACKENDS:
+        raise ValueError(f"backend {backend!r} is not one of {BACKENDS}")
     prices = dp_prices(params)
     settings = dp_settings(params) if settings is None else settings
     if soc_initial is None:
@@ -361,8 +375,6 @@ def solve_dp(
     k_lo, f_lo = stencil(chem_lo)
     k_hi, f_hi = stencil(chem_hi)
     pad = int(max(np.abs(k_lo).max(initial=0), np.abs(k_hi).max(initial=0))) + 2
-    width = n_s + 2 * pad
-    base_idx = (np.arange(N_CONTROLS)[:, None] * width + pad + np.arange(n_s)[None, :]).astype(np.int64)
 
     hi_region = grid >= settings.soc_regen_max - 1e-12  # (S,)
     penalty_low = np.zeros((N_CONTROLS, n_s))
@@ -384,7 +396,8 @@ def solve_dp(
         tol = soc_step if terminal_soc_tol is None else terminal_soc_tol
         low_end = max(settings.soc_min, soc_initial - tol)
         high_end = min(settings.soc_max, soc_initial + tol)
-    band = _feasible_band(-chem_lo / battery_kwh, -chem_hi / battery_kwh, feas, feas_hi, low_end, high_end, settings)
+    band = _feasible_band(-chem_lo / battery_kwh, -chem_hi / battery_kwh, feas, feas_hi, low_end, high_end, settings,
+                          backend)  # fmt: skip
     empty = np.zeros(0)
     infeasible = DPResult(
         feasible=False, j_control_eur=np.inf, cost_to_go_eur=np.inf, fuel_eur=np.inf,
@@ -400,10 +413,6 @@ def solve_dp(
     value += terminal_eur_per_soc * np.abs(grid - soc_initial)[None, :]
     value[:, (grid < low_end - 1e-9) | (grid > high_end + 1e-9)] = _BIG
 
-    padded = np.full(N_CONTROLS * width, _BIG)
-    interior = padded.reshape(N_CONTROLS, width)[:, pad : pad + n_s]  # view: V_{t+1}[p, s]
-    interior[...] = value
-    base2 = np.stack((base_idx, base_idx + 1))  # the two stencil points, (2, 8, S)
     # Store the (T, 8, S) stage-plus-future costs W when they fit (the forward pass then interpolates them at
     # the true SoC, and the backward pass needs no argmin); otherwise the (T, 8, S) int8 policy.
     store_values = n_t * n_s * N_CONTROLS * 8 <= max_store_mb * 1e6
@@ -413,28 +422,121 @@ def solve_dp(
     else:
         w_store = np.zeros((0, N_CONTROLS, n_s))
         policy = np.empty((n_t, N_CONTROLS, n_s), dtype=np.int8)
-    q = np.empty((N_CONTROLS, N_CONTROLS, n_s))
-    w_buf = np.empty((N_CONTROLS, n_s))
-    hi_col = hi_region[None, :]
     # transition + SoC-independent stage cost, (T, 8 previous, 8 next): fuel (Eq. 6 transient, ICE start),
     # Δu² drivability, and cost_lo; row t = 0 has no previous control
     trans = fuel_pairs * prices.fuel_eur_per_g
     trans[1:] += drive[None]
     trans += cost_lo[:, None, :]
-    trans_col = trans[:, :, :, None]  # (T, 8, 8, 1): broadcasts against W (8, S) to (8 p, 8 c, S)
     regen_extra = cost_hi - cost_lo  # (T, 8) added in the region SoC ≥ soc_regen_max
 
     # grid indices of the band: first index ≥ low, last index ≤ high
     i_low = np.clip(np.ceil((band_low - settings.soc_min) / soc_step - 1e-9).astype(np.int64), 0, n_s - 1)
     i_high = np.clip(np.floor((band_high - settings.soc_min) / soc_step + 1e-9).astype(np.int64), 0, n_s - 1)
-    low_active = (band_low > settings.soc_min + 1e-12).tolist()
-    high_active = (band_high < settings.soc_max - 1e-12).tolist()
-    i_low_l, i_high_l = i_low.tolist(), i_high.tolist()
-    regen_steps = has_regen.tolist()
     d_lo = -chem_lo / battery_kwh
     d_hi = -chem_hi / battery_kwh
+    problem = _BackwardProblem(
+        value=value, pad=pad, k_lo=k_lo, f_lo=f_lo, k_hi=k_hi, f_hi=f_hi, has_regen=has_regen,
+        hi_region=hi_region, penalty_low=penalty_low, regen_extra=regen_extra, d_lo=d_lo, d_hi=d_hi, grid=grid,
+        band_low=band_low, band_high=band_high, low_active=band_low > settings.soc_min + 1e-12,
+        high_active=band_high < settings.soc_max - 1e-12, i_low=i_low, i_high=i_high, trans=trans,
+        store_values=store_values, w_store=w_store, policy=policy,
+    )  # fmt: skip
+    w = _backward_numba(problem) if backend == "numba" else _backward_numpy(problem)  # W of step 0, (8, S)
+
+    # t = 0: the previous control is "none" (no drivability cost), the ICE is off before the day starts
+    q0 = w + trans[0, 0][:, None]
+    policy0 = q0.argmin(axis=0)
+    value0 = q0.min(axis=0)
+    if problem.low_active[0]:  # the initial SoC may lie in the band but below its first grid point
+        value0[: i_low[0]] = value0[i_low[0]]
+    if problem.high_active[0]:
+        value0[i_high[0] + 1 :] = value0[i_high[0]]
+    cost_to_go = float(np.interp(soc_initial, grid, value0))
+
+    if cost_to_go > _INFEASIBLE_ABOVE:
+        return infeasible
+
+    forward = _forward_numba if backend == "numba" else _forward
+    try:
+        controls, soc, corrections = forward(
+            policy, policy0, w_store, trans, grid, soc_initial, d_lo, d_hi, feas, feas_hi, cost_lo,
+            cost_hi, penalty_low, band_low, band_high, settings,
+        )  # fmt: skip
+    except ArithmeticError:
+        return infeasible
+    return _summarise(
+        outcomes, arr, fuel_pairs, controls, soc, corrections, cost_to_go, prices, settings, dt_s,
+        soc_step, n_s, terminal_eur_per_soc * abs(soc[-1] - soc_initial),
+    )  # fmt: skip
+
+
+@dataclass(frozen=True)
+class _BackwardProblem:
+    """The arrays of the backward recursion (shapes: T steps, 8 controls, S grid points).
+
+    ``value`` (8, S) is V_T [€]; ``k_*`` / ``f_*`` (T, 8) the stencil shift [cells] and weight [-] below / at
+    or above the regeneration limit, ``pad`` [cells] the padding of the value array beyond the largest shift;
+    ``has_regen`` (T,) whether the two regions differ; ``hi_region`` (S,) grid points at or above the limit;
+    ``penalty_low`` (8, S) the all-electric low-SoC penalty [€]; ``regen_extra`` (T, 8) the stage cost above
+    the limit minus below [€]; ``d_*`` (T, 8) ΔSoC [-]; ``band_*`` (T + 1,) the feasible band [-],
+    ``*_active`` whether its edge is inside the window and ``i_*`` its grid indices; ``trans`` (T, 8, 8) the
+    SoC-independent stage plus transition cost [€]. Outputs: ``w_store`` (T, 8, S) [€] when ``store_values``,
+    else ``policy`` (T, 8, S) int8.
+    """
+
+    value: np.ndarray
+    pad: int
+    k_lo: np.ndarray
+    f_lo: np.ndarray
+    k_hi: np.ndarray
+    f_hi: np.ndarray
+    has_regen: np.ndarray
+    hi_region: np.ndarray
+    penalty_low: np.ndarray
+    regen_extra: np.ndarray
+    d_lo: np.ndarray
+    d_hi: np.ndarray
+    grid: np.ndarray
+    band_low: np.ndarray
+    band_high: np.ndarray
+    low_active: np.ndarray
+    high_active: np.ndarray
+    i_low: np.ndarray
+    i_high: np.ndarray
+    trans: np.ndarray
+    store_values: bool
+    w_store: np.ndarray
+    policy: np.ndarray
+
+
+def _backward_numpy(b: _BackwardProblem) -> np.ndarray:
+    """The backward recursion (Eq. 16) with whole-grid numpy operations per step: the reference path.
+
+    Fills ``b.w_store`` or ``b.policy`` and returns W of step 0, (8, S) [€]. One step: one gather of both
+    stencil points from a padded value array, a few (8, S) operations, one (8, 8, S) add and a minimum over
+    the control.
+    """
+    n_t, n_s = b.trans.shape[0], b.grid.size
+    pad = b.pad
+    width = n_s + 2 * pad
+    base_idx = (np.arange(N_CONTROLS)[:, None] * width + pad + np.arange(n_s)[None, :]).astype(np.int64)
+    padded = np.full(N_CONTROLS * width, _BIG)
+    interior = padded.reshape(N_CONTROLS, width)[:, pad : pad + n_s]  # view: V_{t+1}[p, s]
+    interior[...] = b.value
+    base2 = np.stack((base_idx, base_idx + 1))  # the two stencil points, (2, 8, S)
+    store_values, w_store, policy = b.store_values, b.w_store, b.policy
+    q = np.empty((N_CONTROLS, N_CONTROLS, n_s))
+    w_buf = np.empty((N_CONTROLS, n_s))
+    hi_col = b.hi_region[None, :]
+    trans_col = b.trans[:, :, :, None]  # (T, 8, 8, 1): broadcasts against W (8, S) to (8 p, 8 c, S)
+    low_active, high_active = b.low_active.tolist(), b.high_active.tolist()
+    i_low_l, i_high_l = b.i_low.tolist(), b.i_high.tolist()
+    regen_steps = b.has_regen.tolist()
+    k_lo, f_lo, k_hi, f_hi = b.k_lo, b.f_lo, b.k_hi, b.f_hi
+    d_lo, d_hi, regen_extra, penalty_low = b.d_lo, b.d_hi, b.regen_extra, b.penalty_low
+    band_low, band_high = b.band_low, b.band_high
     k_col, f_col = k_lo[:, :, None], f_lo[:, :, None]
-    grid_row = grid[None, :]
+    grid_row = b.grid[None, :]
 
     for t in range(n_t - 1, -1, -1):
         lo_on, hi_on = low_active[t + 1], high_active[t + 1]
@@ -467,31 +569,31 @@ def solve_dp(
         if not store_values:
             policy[t] = q.argmin(axis=1)
         np.minimum.reduce(q, axis=1, out=interior)
+    return w
 
-    # t = 0: the previous control is "none" (no drivability cost), the ICE is off before the day starts
-    q0 = w + trans[0, 0][:, None]
-    policy0 = q0.argmin(axis=0)
-    value0 = q0.min(axis=0)
-    if low_active[0]:  # the initial SoC may lie in the band but below its first grid point
-        value0[: i_low[0]] = value0[i_low[0]]
-    if high_active[0]:
-        value0[i_high[0] + 1 :] = value0[i_high[0]]
-    cost_to_go = float(np.interp(soc_initial, grid, value0))
 
-    if cost_to_go > _INFEASIBLE_ABOVE:
-        return infeasible
+def _kernels() -> Any:
+    """The compiled kernels (imported on first use: numba's import and the cache load cost ≈ 0.5 s once)."""
+    from fleetsim.powertrain.series_hybrid import _dp_kernels
 
-    try:
-        controls, soc, corrections = _forward(
-            policy, policy0, w_store, trans, grid, soc_initial, d_lo, d_hi, feas, feas_hi, cost_lo,
-            cost_hi, penalty_low, band_low, band_high, settings,
-        )  # fmt: skip
-    except ArithmeticError:
-        return infeasible
-    return _summarise(
-        outcomes, arr, fuel_pairs, controls, soc, corrections, cost_to_go, prices, settings, dt_s,
-        soc_step, n_s, terminal_eur_per_soc * abs(soc[-1] - soc_initial),
+    return _dp_kernels
+
+
+def _backward_numba(b: _BackwardProblem) -> np.ndarray:
+    """The backward recursion in one compiled call (``_dp_kernels.backward_kernel``); same numbers as numpy."""
+    n_s = b.grid.size
+    padded = np.full((N_CONTROLS, n_s + 2 * b.pad), _BIG)
+    padded[:, b.pad : b.pad + n_s] = b.value
+    w_first = np.empty((N_CONTROLS, n_s))
+    c = np.ascontiguousarray
+    _kernels().backward_kernel(
+        padded, int(b.pad), c(b.k_lo, np.int64), c(b.f_lo, float), c(b.k_hi, np.int64), c(b.f_hi, float),
+        c(b.has_regen, bool), c(b.hi_region, bool), c(b.penalty_low, float), c(b.regen_extra, float),
+        c(b.d_lo, float), c(b.d_hi, float), c(b.grid, float), c(b.band_low, float), c(b.band_high, float),
+        c(b.low_active, bool), c(b.high_active, bool), c(b.i_low, np.int64), c(b.i_high, np.int64),
+        c(b.trans, float), float(_BIG), bool(b.store_values), b.w_store, b.policy, w_first,
     )  # fmt: skip
+    return w_first
 
 
 def _feasible_band(
@@ -502,6 +604,7 @@ def _feasible_band(
     low_end: float,
     high_end: float,
     settings: DPSettings,
+    backend: str = "numpy",
 ) -> tuple[np.ndarray, np.ndarray] | None:
     """The exact band [low(t), high(t)] of SoC from which the rest of the cycle can be driven (T + 1 values).
 
@@ -509,6 +612,9 @@ def _feasible_band(
     smallest ΔSoC, ΔSoC and feasibility taken in the regeneration region of the state. Without this band,
     linear interpolation against an infeasible grid point makes infeasibility creep one grid cell per step
     whenever every control discharges (the reason for the boundary-line method of the DP literature).
+
+    ``backend`` "numba" runs the region-by-region recursion (needed when an edge crosses the regeneration
+    limit) as a compiled loop; the closed form is numpy for both.
 
     Returns
     -------
@@ -535,8 +641,18 @@ def _feasible_band(
         low = settings.soc_min + lindley(-d_max, low_end - settings.soc_min)
     if np.isfinite(d_min).all():
         high = settings.soc_max - lindley(d_min, settings.soc_max - high_end)
-    if low is None or high is None or (low >= regen_soc).any() or (high < regen_soc).any():
-        # an edge lies on the other side of the regeneration limit: step exactly, region by region
+    # an edge on the other side of the regeneration limit (e.g. a charge-sustaining window below 0.85): step
+    # exactly, region by region
+    stepwise = low is None or high is None or (low >= regen_soc).any() or (high < regen_soc).any()
+    if stepwise and backend == "numba":  # the same recursion as below, compiled
+        low = np.empty(n_t + 1)
+        high = np.empty(n_t + 1)
+        asc = np.ascontiguousarray
+        _kernels().band_kernel(
+            asc(d_lo, float), asc(d_hi, float), asc(feas_lo, bool), asc(feas_hi, bool), float(low_end),
+            float(high_end), float(settings.soc_min), float(settings.soc_max), float(regen_soc), low, high,
+        )  # fmt: skip
+    elif stepwise:
         d_lo_l, d_hi_l = d_lo.tolist(), d_hi.tolist()
         f_lo_l, f_hi_l = feas_lo.tolist(), feas_hi.tolist()
         low = np.empty(n_t + 1)
@@ -616,7 +732,6 @@ def _forward(
     use_values = w_store.shape[0] == n_t
     grid_l = grid.tolist()
     inv_h = 1.0 / h
-    weights = np.empty(2)
     soc_min, soc_max = settings.soc_min, settings.soc_max
     for t in range(n_t):
         if use_values:
@@ -627,9 +742,8 @@ def _forward(
                 fr = 1.0
             elif grid_l[i + 1] > highs[t]:
                 fr = 0.0
-            weights[0] = 1.0 - fr
-            weights[1] = fr
-            tot = w_store[t, :, i : i + 2].dot(weights)
+            # two products and a sum, not a BLAS dot (which may fuse them): the compiled path does the same
+            tot = w_store[t, :, i] * (1.0 - fr) + w_store[t, :, i + 1] * fr
             tot += trans[t, prev]
             c = int(tot.argmin())
         else:
@@ -658,6 +772,47 @@ def _forward(
         controls[t] = c
         prev = c
     return controls, soc, corrections
+
+
+def _forward_numba(
+    policy: np.ndarray,
+    policy0: np.ndarray,
+    w_store: np.ndarray,
+    trans: np.ndarray,
+    grid: np.ndarray,
+    soc_initial: float,
+    d_lo: np.ndarray,
+    d_hi: np.ndarray,
+    feas_lo: np.ndarray,
+    feas_hi: np.ndarray,
+    cost_lo: np.ndarray,
+    cost_hi: np.ndarray,
+    penalty_low: np.ndarray,
+    band_low: np.ndarray,
+    band_high: np.ndarray,
+    settings: DPSettings,
+) -> tuple[np.ndarray, np.ndarray, int]:
+    """:func:`_forward` in one compiled call (``_dp_kernels.forward_kernel``); same arguments and results.
+
+    Raises
+    ------
+    ArithmeticError
+        If no control is admissible at some step (a guard, as in :func:`_forward`).
+    """
+    n_t = feas_lo.shape[0]
+    controls = np.empty(n_t, dtype=np.int64)
+    soc = np.empty(n_t + 1)
+    c = np.ascontiguousarray
+    corrections, failed = _kernels().forward_kernel(
+        c(policy, np.int8), c(policy0, np.int64), c(w_store, float), c(trans, float), c(grid, float),
+        float(soc_initial), c(d_lo, float), c(d_hi, float), c(feas_lo, bool), c(feas_hi, bool), c(cost_lo, float),
+        c(cost_hi, float), c(penalty_low[:, 0], float), c(band_low, float), c(band_high, float),
+        float(settings.soc_regen_max), float(settings.soc_electric_min), float(settings.soc_min),
+        float(settings.soc_max), controls, soc,
+    )  # fmt: skip
+    if failed >= 0:
+        raise ArithmeticError(f"no admissible control at step {failed}, SoC {soc[failed]:.4f}")
+    return controls, soc, int(corrections)
 
 
 def _summarise(
