@@ -1,7 +1,7 @@
 # PE2024's sizing of a series-hybrid vineyard tractor (SPEC §12.3, §13): exhaustive search over
 # P_ICE × P_GEN × E_bat × G (648 configurations), the DP controller on the generated 8-h vineyard day, the
 # traditional and all-electric references, and the optimum's control trajectory.
-# Run: fleetsim run experiments/series_hybrid_vineyard.yaml   (about 2 min on 2 cores at soc_step 0.01)
+# Run: fleetsim run experiments/series_hybrid_vineyard.yaml   (about 25 s on 2 cores at soc_step 0.01)
 kind: series_hybrid_sizing
 name: series_hybrid_vineyard
 description: PE2024 sizing on the generated vineyard day (Table 4), reference prices of Table 7
@@ -13,9 +13,8 @@ grid:                      # PE2024 §4.1 (the same lists as data/series_hybrid/
   battery_kwh: [10, 20, 30, 40, 50, 80]
   gear_ratio: [0.2, 0.25, 0.3]
 params: {}                 # overrides of data/series_hybrid/parameters.yaml, e.g. fuel_cost_eur_per_l: 1.35
-# PE2024's sensitivity study, one input at a time; each point re-runs the sizing (on a 0.05 grid as the
-# paper; the battery price reuses the base DP results only when the grids agree). Uncomment to run it
-# (about 28 sizing runs: ~15 min on 2 cores at 0.05).
+# PE2024's sensitivity study, one input at a time, is experiments/series_hybrid_sensitivity.yaml (the same
+# file with this section enabled).
 # sweep:
 #   soc_step: 0.05
 #   parameters:
