@@ -9,12 +9,14 @@ tidy records.
 from __future__ import annotations
 
 import math
+from heapq import heappush
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 import simpy
+from simpy.events import NORMAL
 
 from fleetsim.config.schema import FarmSpec, MannedSchedule, SystemSpec
 from fleetsim.exceptions import InvariantError
@@ -37,6 +39,15 @@ class FleetEnv(simpy.Environment):
     def __init__(self, ledger: Ledger) -> None:
         super().__init__()
         self.ledger = ledger
+
+    def timeout_at(self, at_h: float, value: Any = None) -> simpy.Event:
+        """A timeout that fires at the absolute time ``at_h`` [h] (``env.timeout(at_h - now)`` would round
+        ``now + (at_h − now)``): the same heap entry as :class:`simpy.Timeout` at normal priority."""
+        ev = simpy.Event(self)
+        ev._ok = True
+        ev._value = value
+        heappush(self._queue, (at_h, NORMAL, next(self._eid), ev))
+        return ev
 
     @property
     def events_scheduled(self) -> int:
@@ -98,9 +109,13 @@ def run_scenario_year(
     tasks: list[FieldTask] = []
     periods: list[Period] = []
     by_period: dict[str, list[FieldTask]] = {p.name: [] for p in farm.periods}
+    next_hours: dict[str, list[int]] = {}  # per criterion: its next_hour table as a plain list, shared by its tasks
     for d in task_definitions(farm):
         criterion = str(farm.workability.criterion(d.operation))
-        t = FieldTask(env, d, ops[d.operation], soil.workability[criterion])
+        w = soil.workability[criterion]
+        if criterion not in next_hours:
+            next_hours[criterion] = w.next_hour.tolist()
+        t = FieldTask(env, d, ops[d.operation], w, next_hours[criterion])
         tasks.append(t)
         by_period[d.period].append(t)
     for p in farm.periods:
@@ -124,6 +139,9 @@ def run_scenario_year(
     stop = env.all_of([tr.process for tr in tractors]) | env.timeout(end_h)
     env.run(until=stop)
     stop_h = min(env.now, end_h)
+    close_supply = getattr(supply, "close", None)
+    if close_supply is not None:
+        close_supply(stop_h)
     ledger.close(stop_h)
     for tr in tractors:
         tr.close(stop_h)

@@ -8,7 +8,9 @@ replenishment of a vehicle with that store would take without queueing, for the 
 
 from __future__ import annotations
 
+import math
 from collections import deque
+from heapq import heapify, heappop, heappush
 from dataclasses import dataclass
 
 import simpy
@@ -79,6 +81,65 @@ class ChargerBank(FifoPool):
             raise InvariantError(f"{what} count broken: {n_busy} busy + {len(self.free)} free ≠ {len(self.busy)}")
 
 
+class ScheduledBank:
+    """N_C identical units (chargers, pumps) served first come first served, the service time known on arrival.
+
+    With no pre-emption a FIFO queue of known service times is deterministic: each arrival takes the unit that is
+    free earliest, and its start is known at once — the same schedule as :class:`ChargerBank` with a queue of
+    events, at one SimPy event per session (its end). ``free_at`` is the slot table: a unit's next session never
+    starts before its last one ends.
+    """
+
+    __slots__ = ("free_at", "sessions", "pending", "log")
+
+    def __init__(self, n: int) -> None:
+        self.free_at = [-math.inf] * n  # when each unit is next free [h]
+        self.sessions = 0
+        self.pending: deque[float] = deque()  # starts still in the future at the last arrival (the queue) [h]
+        self.log: list[tuple[int, float, float]] = []  # (unit, start, end) of every session, for check()
+
+    def assign(self, now: float, hours: float, ledger: Ledger | None) -> float:
+        """Book a session of ``hours`` for a user arriving at ``now``; its wait and the queue length go to the
+        ledger (none for a battery of a battery-exchange station). Returns the session's start [h]."""
+        free_at = self.free_at
+        k = 0 if len(free_at) == 1 else free_at.index(min(free_at))
+        start = free_at[k]
+        if start <= now:
+            start = now
+        free_at[k] = start + hours
+        self.sessions += 1
+        self.log.append((k, start, start + hours))
+        if ledger is None:
+            return start
+        ledger.queue_waits.append(start - now)
+        pending = self.pending
+        while pending and pending[0] <= now:
+            pending.popleft()
+        if start > now:
+            pending.append(start)
+            if len(pending) > ledger.queue_length_max:
+                ledger.queue_length_max = len(pending)
+        return start
+
+    def close(self, end_h: float, ledger: Ledger) -> None:
+        """The season ends at ``end_h``: a wait whose session would start later was never completed; it is not
+        booked (the queue's starts are in arrival order, so they are the last waits booked)."""
+        late = sum(1 for t in self.pending if t > end_h)
+        if late:
+            del ledger.queue_waits[-late:]
+
+    def check(self, what: str = "charger") -> None:
+        """No unit ever serves two users at once: each unit's sessions, in booking order, never overlap."""
+        last_end = [-math.inf] * len(self.free_at)
+        for k, start, end in self.log:
+            if start < last_end[k] - 1e-12 or end < start:
+                raise InvariantError(f"{what} {k} serves two users: a session {start:.6g}–{end:.6g} h starts before "
+                                     f"its previous one ends at {last_end[k]:.6g} h")
+            last_end[k] = end
+        if len(self.log) != self.sessions:
+            raise InvariantError(f"{what} table broken: {len(self.log)} sessions logged, {self.sessions} counted")
+
+
 class _Queueing:
     """Shared queue bookkeeping: the vehicle is in ``charge_queue`` only while it really waits."""
 
@@ -99,16 +160,20 @@ class _Queueing:
     def _serve(self, vehicle, bank: ChargerBank, hours: float):
         """Queue for a unit of ``bank`` (the wait is booked), hold it ``hours`` in state ``charge``, give it back."""
         env, ledger = self.env, self.ledger
-        got = bank.acquire()
-        arrived = env.now
-        if isinstance(got, simpy.Event):  # (the wait of _wait, inlined: this is the DES's hottest path)
+        arrived = env._now
+        if bank.free and not bank.waiting:  # (FifoPool.acquire, inlined: this is the DES's hottest path)
+            got = bank.free.popleft()
+        else:
+            got = env.event()
+            bank.waiting.append(got)
             ledger.set_state(vehicle.id, CHARGE_QUEUE, arrived)
             ledger.enter_queue()
             got = yield got
             ledger.leave_queue()
         slot = bank.take(got)
-        ledger.record_wait(env.now - arrived)
-        ledger.set_state(vehicle.id, CHARGE, env.now)
+        now = env._now
+        ledger.queue_waits.append(now - arrived)
+        ledger.set_state(vehicle.id, CHARGE, now)
         yield env.timeout(hours)
         bank.give_back(slot)
 
@@ -121,7 +186,8 @@ class ConductiveCharging(_Queueing):
         self.spec = spec
         self.ledger = ledger
         self.full = powertrain.full_store()
-        self.chargers = ChargerBank(env, spec.chargers)
+        self.chargers = ScheduledBank(spec.chargers)
+        self._at = getattr(env, "timeout_at", None) or (lambda at_h: env.timeout(at_h - env.now))
         # Eq. 15 and the grid energy are linear in the energy charged: evaluate them once per kWh.
         self.h_per_kwh = float(charge_time_h(1.0, spec.charger_power_kw, spec.charger_efficiency))
         self.grid_per_kwh = float(grid_energy_kwh(1.0, spec.charger_efficiency))
@@ -130,12 +196,33 @@ class ConductiveCharging(_Queueing):
         return (self.full.battery_kwh - store.battery_kwh) * self.h_per_kwh
 
     def replenish(self, vehicle):
+        # the queue is deterministic (ScheduledBank): one event per charge, at its end
+        done, need = self.book(vehicle)
+        yield done
+        self.finish(vehicle, need)
+
+    def book(self, vehicle) -> tuple[simpy.Event, float]:
+        """:meth:`replenish` in two halves for the tractor's loop (no generator): book the charge on arrival and
+        return the event of its end (and what :meth:`finish` needs)."""
+        ledger = self.ledger
+        now = self.env._now
         need = self.full.battery_kwh - vehicle.store.battery_kwh
-        yield from self._serve(vehicle, self.chargers, need * self.h_per_kwh)
+        hours = need * self.h_per_kwh
+        start = self.chargers.assign(now, hours, ledger)
+        if start > now:
+            ledger.set_state(vehicle.id, CHARGE_QUEUE, now)
+        ledger.set_state(vehicle.id, CHARGE, start)
+        return self._at(start + hours), need
+
+    def finish(self, vehicle, need: float) -> None:
         vehicle.store = self.full
-        self.ledger.battery_charged_kwh += need
-        self.ledger.grid_kwh += need * self.grid_per_kwh
-        self.ledger.accounts[vehicle.id].charges += 1
+        ledger = self.ledger
+        ledger.battery_charged_kwh += need
+        ledger.grid_kwh += need * self.grid_per_kwh
+        ledger.accounts[vehicle.id].charges += 1
+
+    def close(self, end_h: float) -> None:
+        self.chargers.close(end_h, self.ledger)
 
     def initial_energy(self, n_vehicles: int) -> Store:
         return Store(battery_kwh=self.full.battery_kwh * n_vehicles)
@@ -153,6 +240,7 @@ class Battery:
 
     id: int
     store: Store
+    claimed: bool = False  # promised to a waiting vehicle while it charges (the scheduled station)
 
 
 class BatteryExchange(_Queueing):
@@ -163,13 +251,19 @@ class BatteryExchange(_Queueing):
         self.spec = spec
         self.ledger = ledger
         self.full = powertrain.full_store()
-        self.chargers = ChargerBank(env, spec.chargers)
+        self.chargers = ScheduledBank(spec.chargers)
+        self._at = getattr(env, "timeout_at", None) or (lambda at_h: env.timeout(at_h - env.now))
         self.n_station = spec.station_batteries(n_vehicles)
         self.n_total = n_vehicles + self.n_station
         self.store_full = FifoPool(env, (Battery(n_vehicles + i, self.full) for i in range(self.n_station)))
         self.charging: dict[int, Battery] = {}
         self.swapping: dict[int, Battery] = {}  # full batteries being fitted to a vehicle
         self.stations = None if spec.swap_stations == "unlimited" else FifoPool(env, range(int(spec.swap_stations)))
+        # the scheduled station (unlimited swap stations): batteries on or queued for a charger and not yet
+        # promised, by (charge end [h], booking order, battery); the waits still ahead [h]
+        self._future: list[tuple[float, int, Battery]] = []
+        self._seq = 0
+        self._pending: deque[float] = deque()
         self.swap_h = spec.swap_time_min / 60.0
         self.h_per_kwh = float(charge_time_h(1.0, spec.charger_power_kw, spec.charger_efficiency))
         self.grid_per_kwh = float(grid_energy_kwh(1.0, spec.charger_efficiency))
@@ -181,14 +275,96 @@ class BatteryExchange(_Queueing):
         return self.swap_h
 
     def replenish(self, vehicle):
+        if self.stations is None:
+            return self._replenish_scheduled(vehicle)
+        return self._replenish_events(vehicle)
+
+    def _replenish_scheduled(self, vehicle):
+        """Unlimited swap stations: the station is deterministic. Vehicles take full batteries in arrival order;
+        a depleted battery queues for a charger at its swap end, and swap ends follow arrival order too — so on
+        arrival the vehicle's swap, and its depleted battery's charge, are known at once. Events: the swap end
+        and the charge end (which hands the battery to the vehicle it was promised to, or to the full store)."""
+        env, ledger = self.env, self.ledger
+        now = env._now
+        free = self.store_full.free
+        if free:
+            battery = free.popleft()
+            start = now
+            self.swapping[battery.id] = battery
+        elif self._future:  # the next battery to come off a charger
+            start, _seq, battery = heappop(self._future)
+            battery.claimed = True
+        else:
+            # no battery is full or charging, and those of the vehicles behind come later: it waits for good
+            self._pending.append(math.inf)
+            ledger.queue_length_max = max(ledger.queue_length_max, sum(1 for t in self._pending if t > now))
+            ledger.set_state(vehicle.id, CHARGE_QUEUE, now)
+            yield env.event()
+        end = start + self.swap_h
+        done = self._at(end)
+        old = vehicle.battery
+        need = self.full.battery_kwh - vehicle.store.battery_kwh
+        hours = need * self.h_per_kwh
+        charged_h = self.chargers.assign(end, hours, None) + hours
+        heappush(self._future, (charged_h, self._seq, old))
+        self._seq += 1
+        self._at(charged_h).callbacks.append(lambda _ev: self._released(old, need))
+        ledger.queue_waits.append(start - now)
+        pending = self._pending
+        while pending and pending[0] <= now:
+            pending.popleft()
+        if start > now:
+            pending.append(start)
+            if len(pending) > ledger.queue_length_max:
+                ledger.queue_length_max = len(pending)
+            ledger.set_state(vehicle.id, CHARGE_QUEUE, now)
+        ledger.set_state(vehicle.id, CHARGE, start)
+        yield done
+        del self.swapping[battery.id]
+        old.store = vehicle.store
+        vehicle.battery = battery
+        vehicle.store = battery.store
+        ledger.accounts[vehicle.id].swaps += 1
+        self.charging[old.id] = old
+
+    def _released(self, battery: Battery, need: float) -> None:
+        """A battery of the scheduled station is charged: to the vehicle it was promised to, or to the store."""
+        heap = self._future
+        if not battery.claimed:  # still among the unpromised batteries: the earliest of them
+            if heap[0][2] is battery:
+                heappop(heap)
+            else:  # (a tie in charge end resolved the other way)
+                heap[:] = [e for e in heap if e[2] is not battery]
+                heapify(heap)
+        battery.store = self.full
+        self.ledger.battery_charged_kwh += need
+        self.ledger.grid_kwh += need * self.grid_per_kwh
+        del self.charging[battery.id]
+        if battery.claimed:
+            battery.claimed = False
+            self.swapping[battery.id] = battery
+        else:
+            self.store_full.free.append(battery)
+
+    def close(self, end_h: float) -> None:
+        """The season ends: a wait for a battery that would come later was never completed; it is not booked."""
+        late = sum(1 for t in self._pending if end_h < t < math.inf)  # (the stuck ones booked no wait)
+        if late:
+            del self.ledger.queue_waits[-late:]
+
+    def _replenish_events(self, vehicle):
         env = self.env
         station = None
         arrived = env.now
         if self.stations is not None:
-            station = yield from self._wait(vehicle, self.stations.acquire())
-        battery = yield from self._wait(vehicle, self.store_full.acquire())
-        self.ledger.record_wait(env.now - arrived)
-        self.ledger.set_state(vehicle.id, CHARGE, env.now)
+            station = self.stations.acquire()
+            if station.__class__ is not int:
+                station = yield from self._wait(vehicle, station)
+        battery = self.store_full.acquire()
+        if battery.__class__ is not Battery:
+            battery = yield from self._wait(vehicle, battery)
+        self.ledger.queue_waits.append(env._now - arrived)
+        self.ledger.set_state(vehicle.id, CHARGE, env._now)
         self.swapping[battery.id] = battery
         yield env.timeout(self.swap_h)
         del self.swapping[battery.id]
@@ -205,25 +381,19 @@ class BatteryExchange(_Queueing):
     def _recharge(self, battery: Battery) -> None:
         """Queue a depleted battery for a charger; charge it to θ_max; return it to the full store.
 
-        Driven by event callbacks rather than a process: a battery has no decisions to make.
+        The charger queue is deterministic (:class:`ScheduledBank`): one timeout to the end of the charge, whose
+        callback returns the battery — a battery has no decisions to make.
         """
-        got = self.chargers.acquire()
-        if isinstance(got, simpy.Event):
-            got.callbacks.append(lambda ev: self._charge_on(battery, ev.value))
-        else:
-            self._charge_on(battery, got)
-
-    def _charge_on(self, battery: Battery, slot: int) -> None:
-        self.chargers.take(slot)
         need = self.full.battery_kwh - battery.store.battery_kwh
-        done = self.env.timeout(need * self.h_per_kwh)
-        done.callbacks.append(lambda _ev: self._charged(battery, slot, need))
+        hours = need * self.h_per_kwh
+        start = self.chargers.assign(self.env._now, hours, None)
+        done = self._at(start + hours)
+        done.callbacks.append(lambda _ev: self._charged(battery, need))
 
-    def _charged(self, battery: Battery, slot: int, need: float) -> None:
+    def _charged(self, battery: Battery, need: float) -> None:
         battery.store = self.full
         self.ledger.battery_charged_kwh += need
         self.ledger.grid_kwh += need * self.grid_per_kwh
-        self.chargers.give_back(slot)
         del self.charging[battery.id]
         self.store_full.release(battery)
 
@@ -256,15 +426,35 @@ class DieselPump(_Queueing):
         self.spec = spec
         self.ledger = ledger
         self.full = powertrain.full_store()
-        self.pumps = ChargerBank(env, spec.pumps)
+        self.pumps = ScheduledBank(spec.pumps)
+        self._at = getattr(env, "timeout_at", None) or (lambda at_h: env.timeout(at_h - env.now))
         self.h_per_l = float(refuel_time_h(1.0, spec.flow_l_per_min))
 
     def service_time_h(self, store: Store) -> float:
         return (self.full.fuel_l - store.fuel_l) * self.h_per_l
 
+    def close(self, end_h: float) -> None:
+        self.pumps.close(end_h, self.ledger)
+
     def replenish(self, vehicle):
+        # the queue is deterministic (ScheduledBank): one event per refuel, at its end
+        done, litres = self.book(vehicle)
+        yield done
+        self.finish(vehicle, litres)
+
+    def book(self, vehicle) -> tuple[simpy.Event, float]:
+        """:meth:`replenish` in two halves for the tractor's loop, as :meth:`ConductiveCharging.book`."""
+        ledger = self.ledger
+        now = self.env._now
         litres = self.full.fuel_l - vehicle.store.fuel_l
-        yield from self._serve(vehicle, self.pumps, litres * self.h_per_l)
+        hours = litres * self.h_per_l
+        start = self.pumps.assign(now, hours, ledger)
+        if start > now:
+            ledger.set_state(vehicle.id, CHARGE_QUEUE, now)
+        ledger.set_state(vehicle.id, CHARGE, start)
+        return self._at(start + hours), litres
+
+    def finish(self, vehicle, litres: float) -> None:
         vehicle.store = self.full
         self.ledger.fuel_refuelled_l += litres
         self.ledger.accounts[vehicle.id].refuels += 1

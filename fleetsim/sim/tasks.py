@@ -1,22 +1,27 @@
 """Field-tasks: one operation on one field, worked by every vehicle on it at once (SPEC §3, §7).
 
 Progress is rate-based: the task's remaining area falls at the sum of the work rates of the vehicles on it. A vehicle
-joins when it arrives and says when it will leave (its run limit), so the task's rate is a known step function of
-time: remaining area and completion time follow analytically, without an event at each planned leave. A
-completion timer is scheduled only when the task would be done while vehicles are still on it; a join supersedes
-it (stale timers are ignored by version). At completion the vehicles still on the task are interrupted: they stop
-and drive home. Nothing ticks.
+registers when it leaves the farm and says when it will arrive and leave (its run limit), so the task's rate is a
+known step function of time: remaining area and completion time follow analytically, without an event at any
+arrival or planned leave (area is integrated between these breakpoints only, as if each vehicle joined on
+arrival). A completion timer is scheduled only when the task would be done while vehicles are on it or on their
+way; a registration supersedes it (stale timers are ignored by version). At completion the vehicles still on the
+task or on the road to it are interrupted: those on the field stop and drive home, those on the road arrive, find
+the task done and drive home. Nothing ticks.
 """
 
 from __future__ import annotations
 
 import math
+from bisect import insort
 from dataclasses import dataclass
 
 import simpy
 
 from fleetsim.physics.fieldwork import FieldOperation
 from fleetsim.physics.workability import Workability
+
+
 
 #: Remaining area below this fraction of the task's area counts as done (float round-off of rate × time).
 AREA_EPS_FRACTION = 1e-9
@@ -41,10 +46,14 @@ class FieldTask:
 
     __slots__ = (
         "env", "defn", "op", "workability", "remaining_ha", "rate_ha_per_h", "last_h", "workers",
-        "done", "completed_h", "opened_h", "_version", "on_complete", "run_limit_h",
+        "done", "completed_h", "opened_h", "_version", "on_complete", "run_limit_h", "next_hour", "n_hours",
+        "events", "_seq", "n_active",
     )
 
-    def __init__(self, env: simpy.Environment, defn: TaskDef, op: FieldOperation, workability: Workability) -> None:
+    def __init__(
+        self, env: simpy.Environment, defn: TaskDef, op: FieldOperation, workability: Workability,
+        next_hour: list[int] | None = None,
+    ) -> None:
         self.env = env
         self.defn = defn
         self.op = op
@@ -52,65 +61,104 @@ class FieldTask:
         self.remaining_ha = defn.area_ha
         self.rate_ha_per_h = 0.0
         self.last_h = 0.0
-        self.workers: dict[object, tuple[float, float]] = {}  # process → (rate [ha/h], planned leave [h])
+        self.workers: dict[object, float] = {}  # process → planned leave [h], in registration order
         self.done = env.event()
         self.completed_h: float | None = None
         self.opened_h: float | None = None
         self._version = 0
         self.on_complete = None  # callable(task) set by the dispatcher
         self.run_limit_h: float | None = None  # the fleet's run limit from a full store (vehicles are identical)
+        # workability.next_hour as a plain list (the tractor's workability check indexes it on every departure;
+        # the scenario passes one list per criterion) and its record length [h]
+        self.next_hour = next_hour if next_hour is not None else workability.next_hour.tolist()
+        self.n_hours = workability.n_hours
+        # the workers' breakpoints not yet integrated, in time order (leaves before arrivals at one instant, then
+        # registration order): (time [h], 1 arrival | 0 leave, registration number, rate [ha/h], process)
+        self.events: list[tuple[float, int, int, float, object]] = []
+        self._seq = 0
+        self.n_active = 0  # workers on the field at last_h
+
+    def _settle(self, now: float) -> None:
+        """Bring the remaining area up to the last breakpoint at or before ``now``: vehicles that arrived start
+        working, those whose planned leave has passed retire. Area is integrated between breakpoints only."""
+        events = self.events
+        if not events or events[0][0] > now:
+            return
+        t = self.last_h
+        j = 0
+        for t_ev, kind, _seq, rate, process in events:
+            if t_ev > now:
+                break
+            j += 1
+            self.remaining_ha -= self.rate_ha_per_h * (t_ev - t)
+            t = t_ev
+            if kind:
+                self.rate_ha_per_h += rate
+                self.n_active += 1
+            else:
+                self.rate_ha_per_h -= rate
+                self.n_active -= 1
+                del self.workers[process]
+                if not self.n_active:
+                    self.rate_ha_per_h = 0.0
+        del events[:j]
+        self.last_h = t
 
     def _advance(self) -> None:
-        """Bring the remaining area up to now, retiring the workers whose planned leave has passed."""
-        now = self.env.now
-        t = self.last_h
-        if self.workers:
-            for process, (rate, leave_h) in sorted(self.workers.items(), key=lambda kv: kv[1][1]):
-                if leave_h > now:
-                    break
-                self.remaining_ha -= self.rate_ha_per_h * (leave_h - t)
-                self.rate_ha_per_h -= rate
-                t = leave_h
-                del self.workers[process]
-            if not self.workers:
-                self.rate_ha_per_h = 0.0
-        self.remaining_ha -= self.rate_ha_per_h * (now - t)
+        """Bring the remaining area up to now (the season end)."""
+        now = self.env._now
+        self._settle(now)
+        self.remaining_ha -= self.rate_ha_per_h * (now - self.last_h)
         self.last_h = now
 
-    def join(self, rate_ha_per_h: float, leave_h: float, process) -> float:
-        """A vehicle (its ``process``) works the task at ``rate_ha_per_h`` from now until ``leave_h``.
+    def register(self, rate_ha_per_h: float, start_h: float, leave_h: float, process) -> None:
+        """A vehicle (its ``process``), leaving the farm now, will work the task at ``rate_ha_per_h`` from its
+        arrival ``start_h`` until ``leave_h``. If the task is done earlier the vehicle is interrupted at
+        completion — on the field it stops and drives back; still on the road it arrives, finds the task done
+        and drives back."""
+        self._settle(self.env._now)
+        self.workers[process] = leave_h
+        seq = self._seq
+        self._seq = seq + 1
+        events = self.events
+        insort(events, (start_h, 1, seq, rate_ha_per_h, process))
+        insort(events, (leave_h, 0, seq, rate_ha_per_h, process))
+        self._reschedule(events)
 
-        Returns the time the vehicle will actually stop: ``leave_h``, unless the task is done earlier (then the
-        vehicle is interrupted at completion).
-        """
-        self._advance()
-        self.workers[process] = (rate_ha_per_h, leave_h)
-        self.rate_ha_per_h += rate_ha_per_h
-        self._reschedule()
-        return leave_h
-
-    def _completion_h(self) -> float:
-        """When the remaining area runs out at the planned rates (inf if the workers leave first)."""
-        t = self.env.now
+    def _completion_h(self, events: list) -> float:
+        """When the remaining area runs out at the planned rates (inf if the workers leave first); ``events``:
+        the breakpoints ahead (:attr:`events`)."""
+        t = self.last_h
         remaining = self.remaining_ha
         rate = self.rate_ha_per_h
+        active = self.n_active
         eps = AREA_EPS_FRACTION * self.defn.area_ha
-        for r, leave_h in sorted(self.workers.values(), key=lambda v: v[1]):
-            if rate > 0 and remaining <= rate * (leave_h - t) + eps:
+        for t_ev, kind, _seq, r, _process in events:
+            if rate > 0 and remaining <= rate * (t_ev - t) + eps:
                 return t + max(remaining, 0.0) / rate
-            remaining -= rate * (leave_h - t)
-            rate -= r
-            t = leave_h
+            remaining -= rate * (t_ev - t)
+            t = t_ev
+            if kind:
+                rate += r
+                active += 1
+                if remaining <= eps:  # done the moment this vehicle arrives
+                    return t
+            else:
+                rate -= r
+                active -= 1
+                if not active:
+                    rate = 0.0
         return math.inf
 
-    def _reschedule(self) -> None:
+    def _reschedule(self, events: list) -> None:
         self._version += 1
         if self.remaining_ha <= AREA_EPS_FRACTION * self.defn.area_ha:
             self._complete()
             return
-        t_c = self._completion_h()
-        if math.isfinite(t_c):
-            timer = self.env.timeout(t_c - self.env.now)
+        t_c = self._completion_h(events)
+        if t_c != math.inf:
+            now = self.env._now
+            timer = self.env.timeout(t_c - now if t_c > now else 0.0)
             version = self._version
             timer.callbacks.append(lambda _ev: self._timer(version))
 
@@ -123,10 +171,12 @@ class FieldTask:
             return
         now = self.env.now
         self.completed_h = now
-        for process, (_rate, leave_h) in self.workers.items():
+        for process, leave_h in self.workers.items():
             if leave_h > now:
                 process.interrupt("task done")
         self.workers.clear()
+        self.events.clear()
+        self.n_active = 0
         self.rate_ha_per_h = 0.0
         self.remaining_ha = 0.0
         self.last_h = now

@@ -4,7 +4,9 @@ Repeat until no work is left: (1) no open field-task → ``idle``; (2) the sched
 (3) the task is not workable → ``weather`` (one timeout to the next workable hour, or until the task changes);
 (4) drive to the field (``transport``); (5) work for the run limit of L2020 Eq. 14 (``field_work``); (6) drive
 back (``transport``); (7) queue and recharge, swap or refuel (``charge_queue``, ``charge``).
-The process only asks physics (precomputed per scenario) how long and how much, then yields one timeout.
+The process only asks physics (precomputed per scenario) how long and how much; steps (4)–(6) are one timeout (the
+task interrupts it when the fleet completes the task first) and (7) is one more (the supply's queue is scheduled on
+arrival).
 """
 
 from __future__ import annotations
@@ -17,6 +19,9 @@ import simpy
 from fleetsim.exceptions import PhysicsError
 from fleetsim.physics.road import RoadTrip
 from fleetsim.powertrain.base import Powertrain, Store
+from fleetsim.powertrain.diesel import Diesel
+from fleetsim.powertrain.electric import BatteryElectric
+from fleetsim.sim.dispatch import SlotThenField
 from fleetsim.sim.ledger import FIELD_WORK, IDLE, REST, TRANSPORT, WEATHER, Ledger
 
 #: A field run shorter than this is not started (a manned window too short to reach the field and work).
@@ -59,6 +64,14 @@ class Tractor:
         self._run: tuple | None = None  # (task, start_h, rate, run_h) while working or driving home
         self.window_day = -1
         self.window_end_h = -math.inf
+        # the linear powertrains' draw is inlined in _draw: its divisor [-] or kWh/L·[-], None for any other
+        self._electric = isinstance(powertrain, BatteryElectric)
+        if self._electric:
+            self._linear_ce = powertrain.chain_efficiency
+        elif isinstance(powertrain, Diesel):
+            self._linear_ce = powertrain.kwh_per_l * powertrain.chain_efficiency
+        else:
+            self._linear_ce = None
         self.process = env.process(self.run())
 
     # ------------------------------------------------------------------ the schedule
@@ -80,76 +93,124 @@ class Tractor:
 
     # ------------------------------------------------------------------ the process
     def run(self):
+        # The DES's hottest loop: attribute look-ups are bound to locals, the ledger's state records and the linear
+        # powertrains' draws are inlined (the same arithmetic as Ledger.set_state and Powertrain.draw).
         env, ledger, disp, vid = self.env, self.ledger, self.dispatcher, self.id
         account = ledger.accounts[vid]
+        set_state = ledger.set_state
+        plan_run = ledger.plan_run
+        timeout = env.timeout
+        timeout_at = env.timeout_at
+        trips = self.trips
+        supply = self.supply
+        book = getattr(supply, "book", None)
+        finish = getattr(supply, "finish", None)
         manned = self.schedule.hours_per_day is not None
+        draw = self._draw
+        electric, ce = self._electric, self._linear_ce
+        process = self.process
+        Interrupt = simpy.Interrupt
         while True:
-            task = disp.task_for(vid)
+            task = disp.current if disp.__class__ is SlotThenField else disp.task_for(vid)
             if task is None:
-                ledger.set_state(vid, IDLE, env.now)
+                set_state(vid, IDLE, env._now)
                 if disp.finished:
                     return
                 yield disp.changed
                 continue
+            now = env._now
             if manned:
                 rest_until = self._manned_gate()
                 if rest_until is not None:
-                    ledger.set_state(vid, REST, env.now)
-                    yield env.timeout(rest_until - env.now)
+                    set_state(vid, REST, now)
+                    yield timeout(rest_until - now)
                     continue
-            t_ok = task.workability.next_workable_time_h(env.now)
-            if t_ok > env.now:
-                ledger.set_state(vid, WEATHER, env.now)
-                if math.isinf(t_ok):
+            # the workability check of Workability.next_workable_time_h on the task's plain-list copy
+            h = int(now)
+            if h >= task.n_hours:
+                t_ok = math.inf
+            else:
+                nxt = task.next_hour[h]
+                t_ok = now if nxt == h else (math.inf if nxt >= task.n_hours else float(nxt))
+            if t_ok > now:
+                set_state(vid, WEATHER, now)
+                if t_ok == math.inf:
                     yield disp.changed
                 else:
-                    yield env.timeout(t_ok - env.now) | disp.changed
+                    yield timeout(t_ok - now) | disp.changed
                 continue
 
             op = task.op
-            trip = self.trips[task.defn.field_n]
-            run_h = self._run_limit_h(task, trip)
+            trip = trips[task.defn.field_n]
+            run_h = task.run_limit_h if (task.run_limit_h is not None and self.store == self._full) else self._run_limit_h(task, trip)
             if manned:
                 self._open_window()
                 run_h = min(run_h, self._window_run_h(trip, op.field_power_kw, task.defn.operation))
                 if run_h <= MIN_RUN_H:
-                    ledger.set_state(vid, REST, env.now)
-                    yield env.timeout(math.floor(env.now / 24.0) * 24.0 + 24.0 - env.now)
+                    set_state(vid, REST, now)
+                    yield timeout(math.floor(now / 24.0) * 24.0 + 24.0 - now)
                     continue
 
-            # (4) to the field (its energy is drawn with the way back, once home)
-            ledger.set_state(vid, TRANSPORT, env.now)
-            yield env.timeout(trip.time_h)
-            # (5) field work, unless the task was finished by the others meanwhile, and (6) back to the farm:
-            # one timeout for both — the task knows when this vehicle leaves and interrupts it if done earlier
+            # (4) to the field, (5) field work and (6) back to the farm in one timeout: the vehicle registers with
+            # the task now as a worker from its arrival to its run limit; the task interrupts it if it is done
+            # earlier. (The trip's energy is drawn with the way back, once home.)
+            trip_h = trip.time_h
             if task.completed_h is None:
                 rate = op.work_rate_ha_per_h
-                start = env.now
-                ledger.set_state(vid, FIELD_WORK, start)
-                ledger.set_state(vid, TRANSPORT, start + run_h)
-                task.join(rate, start + run_h, self.process)
+                start = now + trip_h
+                leave = start + run_h
+                departed = plan_run(vid, now, start, leave)
+                task.register(rate, start, leave, process)
                 self._run = (task, start, rate, run_h)
                 try:
-                    yield env.timeout(run_h + trip.time_h)
+                    yield timeout_at(start + (run_h + trip_h))
                     worked_h = run_h
-                except simpy.Interrupt:  # the fleet completed the field-task
-                    worked_h = env.now - start
-                    self._run = (task, start, rate, worked_h)
-                    ledger.move_last(vid, env.now)
-                    yield env.timeout(trip.time_h)
-                self._run = None
-                wheel = op.field_power_kw * worked_h
-                self._draw(wheel, task.defn.operation)
-                ops = account.wheel_field_kwh
-                ops[task.defn.operation] = ops.get(task.defn.operation, 0.0) + wheel
-                account.field_area_ha += rate * worked_h
-                account.runs += 1
+                except Interrupt:  # the fleet completed the field-task
+                    now = env._now
+                    if now < start:
+                        # still on the road: it arrives, finds the task done and drives back
+                        ledger.drop_planned(vid, departed)
+                        self._run = None
+                        yield timeout_at(start + trip_h)
+                        worked_h = None
+                    else:
+                        worked_h = now - start
+                        self._run = (task, start, rate, worked_h)
+                        ledger.move_last(vid, now)
+                        yield timeout(trip_h)
+                if worked_h is not None:
+                    self._run = None
+                    operation = task.defn.operation
+                    wheel = op.field_power_kw * worked_h
+                    if electric:  # _draw, inlined for the battery-electric powertrain
+                        battery = wheel / ce
+                        self.store = Store(self.store.battery_kwh - battery, 0.0)
+                        account.battery_drawn_kwh += battery
+                    else:
+                        draw(wheel, operation)
+                    ops = account.wheel_field_kwh
+                    ops[operation] = ops.get(operation, 0.0) + wheel
+                    account.field_area_ha += rate * worked_h
+                    account.runs += 1
+            else:  # done by the others while this vehicle was at the farm
+                set_state(vid, TRANSPORT, now)
+                yield timeout(trip_h)
+                yield timeout(trip_h)
+            road = 2.0 * trip.wheel_energy_kwh
+            if electric:  # _draw, inlined for the battery-electric powertrain
+                battery = road / ce
+                self.store = Store(self.store.battery_kwh - battery, 0.0)
+                account.battery_drawn_kwh += battery
             else:
-                yield env.timeout(trip.time_h)
-            self._draw(2.0 * trip.wheel_energy_kwh, None)
-            account.wheel_road_kwh += 2.0 * trip.wheel_energy_kwh
-            # (7) recharge, swap or refuel
-            yield from self.supply.replenish(self)
+                draw(road, None)
+            account.wheel_road_kwh += road
+            # (7) recharge, swap or refuel (in two halves around one event where the supply offers it)
+            if book is not None:
+                done, token = book(self)
+                yield done
+                finish(self, token)
+            else:
+                yield from supply.replenish(self)
 
     def _run_limit_h(self, task, trip: RoadTrip) -> float:
         """L2020 Eq. 14: (E_wheel,now − 2 E_road(n)) / P_field [h]; the same for every run that leaves with a full
@@ -178,6 +239,9 @@ class Tractor:
         if self._run is None:
             return
         task, start, rate, run_h = self._run
+        if end_h < start:  # still on the road to the field: it has not worked
+            self._run = None
+            return
         worked_h = max(0.0, min(end_h, start + run_h) - start)
         op = task.op
         wheel = op.field_power_kw * worked_h
@@ -189,10 +253,20 @@ class Tractor:
         self._run = None
 
     def _draw(self, wheel_kwh: float, operation: str | None) -> None:
-        self.store, draw = self.powertrain.draw(self.store, wheel_kwh, operation)
+        ce = self._linear_ce
         account = self.ledger.accounts[self.id]
-        account.battery_drawn_kwh += draw.battery_kwh
-        account.fuel_drawn_l += draw.fuel_l
+        if ce is None:
+            self.store, draw = self.powertrain.draw(self.store, wheel_kwh, operation)
+            account.battery_drawn_kwh += draw.battery_kwh
+            account.fuel_drawn_l += draw.fuel_l
+        elif self._electric:  # BatteryElectric.draw, inlined
+            battery = wheel_kwh / ce
+            self.store = Store(self.store.battery_kwh - battery, 0.0)
+            account.battery_drawn_kwh += battery
+        else:  # Diesel.draw, inlined
+            litres = wheel_kwh / ce
+            self.store = Store(0.0, self.store.fuel_l - litres)
+            account.fuel_drawn_l += litres
 
     def _window_run_h(self, trip: RoadTrip, field_power_kw: float, operation: str) -> float:
         """The longest field run that brings the vehicle back and replenished when its window closes.

@@ -86,3 +86,19 @@ def test_charger_queue_matches_erlang_c():
     # the ledger books every replenishment's wait, zero waits included
     assert len(ledger.queue_waits) == n
     assert np.allclose(ledger.queue_waits, waited, rtol=0, atol=1e-9)
+
+
+def test_scheduled_bank_serves_fifo_and_its_check_catches_double_booking():
+    """The booked charger table: FIFO on the earliest-free unit; a corrupted table is caught by check()."""
+    import pytest
+
+    from fleetsim.exceptions import InvariantError
+    from fleetsim.sim.supply import ScheduledBank
+
+    bank = ScheduledBank(2)
+    assert [bank.assign(t, h, None) for t, h in ((0.0, 3.0), (1.0, 1.0), (1.5, 1.0), (1.5, 2.0))] == [0.0, 1.0, 2.0, 3.0]
+    bank.check()
+    bank.free_at[0] = 0.0  # pretend unit 0 were free while it serves
+    bank.assign(3.5, 1.0, None)
+    with pytest.raises(InvariantError, match="serves two users"):
+        bank.check()
