@@ -10,7 +10,8 @@ Figures (``fleetsim bench --json FILE`` writes them):
 - ``table3_wall_s``: wall time of the Table 3 factorial on all cores — measured in full with ``full=True``, else
   on a stated sample of seasons and extrapolated (``table3_extrapolated``);
 - ``dp_cycle_s`` per SoC grid and ``sizing_wall_s`` for the series-hybrid DP and sizing;
-- ``peak_rss_mb``: peak resident memory of this process and its worker processes.
+- ``peak_rss_mb``: peak resident memory of this process and its worker processes (``peak_rss_mb_after``: the peak
+  so far after each part, to tell which part set it).
 """
 
 from __future__ import annotations
@@ -154,23 +155,32 @@ def run_all(
 ) -> dict[str, Any]:
     """Every benchmark asked for, as one flat dict of stable names."""
     out: dict[str, Any] = {}
+    after: dict[str, float] = {}  # peak memory so far after each part (the peak only grows)
     if "base" in parts:
         report("base case: DES per scenario-year and events per second …")
         out.update(bench_base_case(n_seasons=n_seasons, weather=weather))
+        after["base"] = peak_rss_mb()
     if "table3" in parts:
         report("Table 3 factorial " + ("(full) …" if full else "(sample of seasons, extrapolated) …"))
         out.update(bench_table3(full=full, workers=workers, progress=progress))
+        after["table3"] = peak_rss_mb()
     if "dp" in parts:
         report("series-hybrid DP on the 8-h cycle …")
         from fleetsim.powertrain.series_hybrid.bench import bench_dp
 
-        out["dp_cycle_s"] = bench_dp()
+        dp = bench_dp()
+        out["dp_cycle_s"] = {k[len("dp_cycle_s_"):]: v for k, v in dp.items() if k.startswith("dp_cycle_s_")}
+        out["dp_control_outcomes_s"] = dp["control_outcomes_s"]
+        out["dp_cycle_steps"] = int(dp["dp_cycle_steps"])
+        after["dp"] = peak_rss_mb()
     if "sizing" in parts:
         report("series-hybrid sizing search …")
         from fleetsim.powertrain.series_hybrid.bench import bench_sizing
 
         out["sizing_wall_s"] = bench_sizing(workers=workers)
+        after["sizing"] = peak_rss_mb()
     out["peak_rss_mb"] = peak_rss_mb()
+    out["peak_rss_mb_after"] = after
     return out
 
 
@@ -193,7 +203,9 @@ def format_figures(fig: dict[str, Any]) -> str:
         if isinstance(value, dict):
             for sub, v in value.items():
                 if key == "dp_cycle_s":
-                    rows.append((f"dp_cycle_s_{sub}", v, "s", TARGETS.get(f"dp_cycle_s_{sub}")))
+                    rows.append((f"dp_cycle_s[{sub}]", v, "s", TARGETS.get(f"dp_cycle_s_{sub}")))
+                elif key == "peak_rss_mb_after":
+                    rows.append((f"peak_rss_mb after {sub}", v, "MB", None))
                 else:
                     rows.append((f"{key}[{sub}]", v, _unit(key), TARGETS.get(key)))
         else:

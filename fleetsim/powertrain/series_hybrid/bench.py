@@ -43,6 +43,8 @@ def bench_dp(
     outcomes = control_outcomes(config, cycle, params)
     out: dict[str, float] = {"control_outcomes_s": time.perf_counter() - t0, "dp_cycle_steps": float(len(cycle.time_s))}
     start = ice_start_fuel_g(config, params)
+    # the process's first solve loads numba's compiled kernels (~0.6 s once): not part of a solve's time
+    solve_dp(outcomes, config.battery_kwh, params, soc_step=max(soc_steps), start_fuel_g=start)
     for step in soc_steps:
         best = float("inf")
         for _ in range(max(1, repeats)):
