@@ -1,6 +1,6 @@
 """The ledger: every state change of every vehicle, energy and service counters, and the run's invariants.
 
-States are exclusive (SPEC §9); each change is one tidy record ``(vehicle, state, start_h)``; durations follow
+States are exclusive (SPEC §9); each change is one record ``(state, start_h)`` in its vehicle's list; durations follow
 from consecutive records, so each vehicle's state hours sum exactly to the simulated span by construction — and
 :meth:`Ledger.check` verifies it, with the energy, charger, battery and area balances (SPEC §15).
 """
@@ -39,9 +39,9 @@ class Ledger:
 
     def __init__(self, n_vehicles: int) -> None:
         self.n_vehicles = n_vehicles
-        self.records: list[tuple[int, int, float] | None] = []
+        # each vehicle's records (state index, start_h) in booking order: the state table needs no sort by vehicle
+        self.records: list[list[tuple[int, float]]] = [[] for _ in range(n_vehicles)]
         self.current: list[int] = [-1] * n_vehicles
-        self._last: list[int] = [-1] * n_vehicles  # index of each vehicle's last record
         self.accounts = [VehicleAccount() for _ in range(n_vehicles)]
         # energy put back into stores
         self.grid_kwh = 0.0
@@ -54,7 +54,6 @@ class Ledger:
         self.end_h: float | None = None
         self._table: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
         self._firsts: dict[int, float] = {}
-        self._dropped = False  # some records were dropped (set to None) by drop_planned
         self._hours: tuple[object, np.ndarray] | None = None  # (the state table it was built from, state_hours)
 
     def set_state(self, vehicle: int, state: str | int, t_h: float) -> None:
@@ -63,51 +62,49 @@ class Ledger:
         current = self.current
         if current[vehicle] != idx:
             current[vehicle] = idx
-            records = self.records
-            last = self._last[vehicle]
-            if last >= 0 and records[last][2] == t_h:
+            records = self.records[vehicle]
+            if records and records[-1][1] == t_h:
                 # the previous state lasted no time: the new state replaces it
-                records[last] = (vehicle, idx, t_h)
+                records[-1] = (idx, t_h)
                 return
-            self._last[vehicle] = len(records)
-            records.append((vehicle, idx, t_h))
+            records.append((idx, t_h))
 
     def plan_run(self, vehicle: int, depart_h: float, start_h: float, leave_h: float) -> int:
         """A field run: ``transport`` from ``depart_h``, ``field_work`` from ``start_h``, ``transport`` from
         ``leave_h`` (the last two planned ahead) — three :meth:`set_state` calls in one. Returns the index of the
-        departure record (for :meth:`drop_planned`)."""
-        current, records, lasts = self.current, self.records, self._last
-        departed = -1
-        for idx, t_h in ((TRANSPORT, depart_h), (FIELD_WORK, start_h), (TRANSPORT, leave_h)):
-            if current[vehicle] != idx:
-                current[vehicle] = idx
-                last = lasts[vehicle]
-                if last >= 0 and records[last][2] == t_h:
-                    records[last] = (vehicle, idx, t_h)
-                else:
-                    lasts[vehicle] = len(records)
-                    records.append((vehicle, idx, t_h))
-            if departed < 0:
-                departed = lasts[vehicle]
+        departure record among the vehicle's records (for :meth:`drop_planned`)."""
+        current, records = self.current, self.records[vehicle]
+        # (the three set_state calls, unrolled: the departure's record is the one it books or replaces)
+        if current[vehicle] != TRANSPORT:
+            current[vehicle] = TRANSPORT
+            if records and records[-1][1] == depart_h:
+                records[-1] = (TRANSPORT, depart_h)
+            else:
+                records.append((TRANSPORT, depart_h))
+        departed = len(records) - 1
+        current[vehicle] = FIELD_WORK
+        if records[-1][1] == start_h:
+            records[-1] = (FIELD_WORK, start_h)
+        else:
+            records.append((FIELD_WORK, start_h))
+        current[vehicle] = TRANSPORT
+        if records[-1][1] == leave_h:
+            records[-1] = (TRANSPORT, leave_h)
+        else:
+            records.append((TRANSPORT, leave_h))
         return departed
 
     def move_last(self, vehicle: int, t_h: float) -> None:
         """Move the start of the vehicle's last (future) state record to ``t_h`` (a planned change came early)."""
-        last = self._last[vehicle]
-        v, idx, _ = self.records[last]
-        self.records[last] = (v, idx, t_h)
+        records = self.records[vehicle]
+        records[-1] = (records[-1][0], t_h)
 
     def drop_planned(self, vehicle: int, keep: int) -> None:
-        """Drop the vehicle's records after index ``keep`` (planned states that will not happen: a vehicle on its
-        way to a field-task that the others completed); its record ``keep`` is again its current state."""
-        records = self.records
-        for i in range(keep + 1, len(records)):
-            r = records[i]
-            if r is not None and r[0] == vehicle:
-                records[i] = None
-                self._dropped = True
-        self._last[vehicle] = keep
-        self.current[vehicle] = records[keep][1]
+        """Drop the vehicle's records after its record ``keep`` (planned states that will not happen: a vehicle on
+        its way to a field-task that the others completed); its record ``keep`` is again its current state."""
+        records = self.records[vehicle]
+        del records[keep + 1:]
+        self.current[vehicle] = records[keep][0]
 
     # ------------------------------------------------------------------ queue
     def enter_queue(self) -> None:
@@ -136,15 +133,13 @@ class Ledger:
         return self._table
 
     def _build_table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        records = [r for r in self.records if r is not None] if self._dropped else self.records
-        n = len(records)
-        rec = np.fromiter(chain.from_iterable(records), float, count=3 * n).reshape(-1, 3)
-        order = np.argsort(rec[:, 0], kind="stable")  # by vehicle, each vehicle's records in the order booked
-        rec = rec[order]
-        veh = rec[:, 0].astype(int)
-        first = np.r_[True, veh[1:] != veh[:-1]] if n else np.zeros(0, dtype=bool)
-        self._firsts = dict(zip(veh[first].tolist(), rec[first, 2].tolist()))
-        start = rec[:, 2]
+        per_vehicle = self.records
+        lengths = [len(r) for r in per_vehicle]
+        n = sum(lengths)
+        rec = np.fromiter(chain.from_iterable(chain.from_iterable(per_vehicle)), float, count=2 * n).reshape(-1, 2)
+        veh = np.repeat(np.arange(self.n_vehicles), lengths)  # by vehicle, each vehicle's records in booking order
+        self._firsts = {v: r[0][1] for v, r in enumerate(per_vehicle) if r}
+        start = rec[:, 1]
         end = np.empty_like(start)
         end[:-1] = start[1:]
         last = np.r_[veh[1:] != veh[:-1], True]
@@ -153,7 +148,7 @@ class Ledger:
         start = np.minimum(start, self.end_h)
         end = np.minimum(end, self.end_h)
         keep = end > start  # a state entered at the very end of the run lasted no time
-        return veh[keep], rec[keep, 1].astype(int), start[keep], end[keep]
+        return veh[keep], rec[keep, 0].astype(int), start[keep], end[keep]
 
     def state_hours(self) -> np.ndarray:
         """Hours per vehicle (rows) and state (columns, in :data:`STATES` order)."""

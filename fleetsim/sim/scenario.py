@@ -29,6 +29,8 @@ from fleetsim.sim.tasks import FieldTask, TaskDef
 from fleetsim.sim.tractor import Schedule, Tractor
 from fleetsim.weather.dataset import WeatherSeason
 
+_new_event = object.__new__
+
 #: Relative tolerance of the energy and area balances.
 BALANCE_RTOL = 1e-9
 
@@ -43,7 +45,9 @@ class FleetEnv(simpy.Environment):
     def timeout_at(self, at_h: float, value: Any = None) -> simpy.Event:
         """A timeout that fires at the absolute time ``at_h`` [h] (``env.timeout(at_h - now)`` would round
         ``now + (at_h − now)``): the same heap entry as :class:`simpy.Timeout` at normal priority."""
-        ev = simpy.Event(self)
+        ev = _new_event(simpy.Event)  # (Event.__init__, inlined)
+        ev.env = self
+        ev.callbacks = []
         ev._ok = True
         ev._value = value
         heappush(self._queue, (at_h, NORMAL, next(self._eid), ev))

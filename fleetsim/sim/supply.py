@@ -102,13 +102,18 @@ class ScheduledBank:
         """Book a session of ``hours`` for a user arriving at ``now``; its wait and the queue length go to the
         ledger (none for a battery of a battery-exchange station). Returns the session's start [h]."""
         free_at = self.free_at
-        k = 0 if len(free_at) == 1 else free_at.index(min(free_at))
-        start = free_at[k]
+        if len(free_at) == 1:
+            k = 0
+            start = free_at[0]
+        else:
+            start = min(free_at)
+            k = free_at.index(start)
         if start <= now:
             start = now
-        free_at[k] = start + hours
+        end = start + hours
+        free_at[k] = end
         self.sessions += 1
-        self.log.append((k, start, start + hours))
+        self.log.append((k, start, end))
         if ledger is None:
             return start
         ledger.queue_waits.append(start - now)
@@ -187,7 +192,7 @@ class ConductiveCharging(_Queueing):
         self.ledger = ledger
         self.full = powertrain.full_store()
         self.chargers = ScheduledBank(spec.chargers)
-        self._at = getattr(env, "timeout_at", None) or (lambda at_h: env.timeout(at_h - env.now))
+        self._at = getattr(env, "timeout_at", None) or (lambda at_h, value=None: env.timeout(at_h - env.now, value))
         # Eq. 15 and the grid energy are linear in the energy charged: evaluate them once per kWh.
         self.h_per_kwh = float(charge_time_h(1.0, spec.charger_power_kw, spec.charger_efficiency))
         self.grid_per_kwh = float(grid_energy_kwh(1.0, spec.charger_efficiency))
@@ -252,7 +257,7 @@ class BatteryExchange(_Queueing):
         self.ledger = ledger
         self.full = powertrain.full_store()
         self.chargers = ScheduledBank(spec.chargers)
-        self._at = getattr(env, "timeout_at", None) or (lambda at_h: env.timeout(at_h - env.now))
+        self._at = getattr(env, "timeout_at", None) or (lambda at_h, value=None: env.timeout(at_h - env.now, value))
         self.n_station = spec.station_batteries(n_vehicles)
         self.n_total = n_vehicles + self.n_station
         self.store_full = FifoPool(env, (Battery(n_vehicles + i, self.full) for i in range(self.n_station)))
@@ -284,22 +289,38 @@ class BatteryExchange(_Queueing):
         a depleted battery queues for a charger at its swap end, and swap ends follow arrival order too — so on
         arrival the vehicle's swap, and its depleted battery's charge, are known at once. Events: the swap end
         and the charge end (which hands the battery to the vehicle it was promised to, or to the full store)."""
-        env, ledger = self.env, self.ledger
-        now = env._now
+        booked = self.book(vehicle)
+        if booked is None:
+            # no battery is full or charging, and those of the vehicles behind come later: it waits for good
+            env, ledger = self.env, self.ledger
+            now = env._now
+            self._pending.append(math.inf)
+            ledger.queue_length_max = max(ledger.queue_length_max, sum(1 for t in self._pending if t > now))
+            ledger.set_state(vehicle.id, CHARGE_QUEUE, now)
+            yield env.event()
+        done, battery = booked
+        yield done
+        self.finish(vehicle, battery)
+
+    def book(self, vehicle) -> tuple[simpy.Event, Battery] | None:
+        """:meth:`_replenish_scheduled` in two halves for the tractor's loop (no generator): book the swap (and
+        the depleted battery's charge) on arrival and return the event of the swap's end and the battery to fit;
+        None where events are needed instead (swap stations, or no battery full or charging), and the vehicle
+        then goes through :meth:`replenish`."""
+        if self.stations is not None:
+            return None
         free = self.store_full.free
         if free:
             battery = free.popleft()
-            start = now
+            start = self.env._now
             self.swapping[battery.id] = battery
         elif self._future:  # the next battery to come off a charger
             start, _seq, battery = heappop(self._future)
             battery.claimed = True
         else:
-            # no battery is full or charging, and those of the vehicles behind come later: it waits for good
-            self._pending.append(math.inf)
-            ledger.queue_length_max = max(ledger.queue_length_max, sum(1 for t in self._pending if t > now))
-            ledger.set_state(vehicle.id, CHARGE_QUEUE, now)
-            yield env.event()
+            return None
+        ledger = self.ledger
+        now = self.env._now
         end = start + self.swap_h
         done = self._at(end)
         old = vehicle.battery
@@ -308,7 +329,7 @@ class BatteryExchange(_Queueing):
         charged_h = self.chargers.assign(end, hours, None) + hours
         heappush(self._future, (charged_h, self._seq, old))
         self._seq += 1
-        self._at(charged_h).callbacks.append(lambda _ev: self._released(old, need))
+        self._at(charged_h, (old, need)).callbacks.append(self._on_charged)  # (no closure per charge)
         ledger.queue_waits.append(start - now)
         pending = self._pending
         while pending and pending[0] <= now:
@@ -319,13 +340,20 @@ class BatteryExchange(_Queueing):
                 ledger.queue_length_max = len(pending)
             ledger.set_state(vehicle.id, CHARGE_QUEUE, now)
         ledger.set_state(vehicle.id, CHARGE, start)
-        yield done
+        return done, battery
+
+    def finish(self, vehicle, battery: Battery) -> None:
+        """The swap booked by :meth:`book` is done: the vehicle leaves with ``battery``, its old one charges."""
         del self.swapping[battery.id]
+        old = vehicle.battery
         old.store = vehicle.store
         vehicle.battery = battery
         vehicle.store = battery.store
-        ledger.accounts[vehicle.id].swaps += 1
+        self.ledger.accounts[vehicle.id].swaps += 1
         self.charging[old.id] = old
+
+    def _on_charged(self, charged: simpy.Event) -> None:
+        self._released(*charged._value)
 
     def _released(self, battery: Battery, need: float) -> None:
         """A battery of the scheduled station is charged: to the vehicle it was promised to, or to the store."""
@@ -427,7 +455,7 @@ class DieselPump(_Queueing):
         self.ledger = ledger
         self.full = powertrain.full_store()
         self.pumps = ScheduledBank(spec.pumps)
-        self._at = getattr(env, "timeout_at", None) or (lambda at_h: env.timeout(at_h - env.now))
+        self._at = getattr(env, "timeout_at", None) or (lambda at_h, value=None: env.timeout(at_h - env.now, value))
         self.h_per_l = float(refuel_time_h(1.0, spec.flow_l_per_min))
 
     def service_time_h(self, store: Store) -> float:

@@ -158,12 +158,11 @@ class FieldTask:
         t_c = self._completion_h(events)
         if t_c != math.inf:
             now = self.env._now
-            timer = self.env.timeout(t_c - now if t_c > now else 0.0)
-            version = self._version
-            timer.callbacks.append(lambda _ev: self._timer(version))
+            # the timer carries the version it was set for (no closure per timer)
+            self.env.timeout(t_c - now if t_c > now else 0.0, self._version).callbacks.append(self._timer)
 
-    def _timer(self, version: int) -> None:
-        if version == self._version and self.completed_h is None:
+    def _timer(self, timer: simpy.Event) -> None:
+        if timer._value == self._version and self.completed_h is None:
             self._complete()
 
     def _complete(self) -> None:

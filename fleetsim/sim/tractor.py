@@ -24,6 +24,8 @@ from fleetsim.powertrain.electric import BatteryElectric
 from fleetsim.sim.dispatch import SlotThenField
 from fleetsim.sim.ledger import FIELD_WORK, IDLE, REST, TRANSPORT, WEATHER, Ledger
 
+_tuple_new = tuple.__new__  # Store(...) without the NamedTuple's keyword-default __new__
+
 #: A field run shorter than this is not started (a manned window too short to reach the field and work).
 MIN_RUN_H = 1e-9
 
@@ -184,7 +186,7 @@ class Tractor:
                     wheel = op.field_power_kw * worked_h
                     if electric:  # _draw, inlined for the battery-electric powertrain
                         battery = wheel / ce
-                        self.store = Store(self.store.battery_kwh - battery, 0.0)
+                        self.store = _tuple_new(Store, (self.store.battery_kwh - battery, 0.0))
                         account.battery_drawn_kwh += battery
                     else:
                         draw(wheel, operation)
@@ -199,17 +201,18 @@ class Tractor:
             road = 2.0 * trip.wheel_energy_kwh
             if electric:  # _draw, inlined for the battery-electric powertrain
                 battery = road / ce
-                self.store = Store(self.store.battery_kwh - battery, 0.0)
+                self.store = _tuple_new(Store, (self.store.battery_kwh - battery, 0.0))
                 account.battery_drawn_kwh += battery
             else:
                 draw(road, None)
             account.wheel_road_kwh += road
             # (7) recharge, swap or refuel (in two halves around one event where the supply offers it)
-            if book is not None:
-                done, token = book(self)
+            booked = book(self) if book is not None else None
+            if booked is not None:
+                done, token = booked
                 yield done
                 finish(self, token)
-            else:
+            else:  # (a supply without book, or a case it leaves to replenish)
                 yield from supply.replenish(self)
 
     def _run_limit_h(self, task, trip: RoadTrip) -> float:
@@ -261,7 +264,7 @@ class Tractor:
             account.fuel_drawn_l += draw.fuel_l
         elif self._electric:  # BatteryElectric.draw, inlined
             battery = wheel_kwh / ce
-            self.store = Store(self.store.battery_kwh - battery, 0.0)
+            self.store = _tuple_new(Store, (self.store.battery_kwh - battery, 0.0))
             account.battery_drawn_kwh += battery
         else:  # Diesel.draw, inlined
             litres = wheel_kwh / ce
