@@ -22,7 +22,7 @@ from fleetsim.powertrain.base import Powertrain, Store
 from fleetsim.powertrain.diesel import Diesel
 from fleetsim.powertrain.electric import BatteryElectric
 from fleetsim.sim.dispatch import SlotThenField
-from fleetsim.sim.ledger import FIELD_WORK, IDLE, REST, TRANSPORT, WEATHER, Ledger
+from fleetsim.sim.ledger import IDLE, REST, WEATHER, Ledger
 
 _tuple_new = tuple.__new__  # Store(...) without the NamedTuple's keyword-default __new__
 
@@ -120,6 +120,10 @@ class Tractor:
                     return
                 yield disp.changed
                 continue
+            if task.completed_h is not None:
+                # completed at this very instant: the dispatcher opens the next task (or closes the period) next
+                yield disp.changed
+                continue
             now = env._now
             if manned:
                 rest_until = self._manned_gate()
@@ -157,47 +161,42 @@ class Tractor:
             # the task now as a worker from its arrival to its run limit; the task interrupts it if it is done
             # earlier. (The trip's energy is drawn with the way back, once home.)
             trip_h = trip.time_h
-            if task.completed_h is None:
-                rate = op.work_rate_ha_per_h
-                start = now + trip_h
-                leave = start + run_h
-                departed = plan_run(vid, now, start, leave)
-                task.register(rate, start, leave, process)
-                self._run = (task, start, rate, run_h)
-                try:
-                    yield timeout_at(start + (run_h + trip_h))
-                    worked_h = run_h
-                except Interrupt:  # the fleet completed the field-task
-                    now = env._now
-                    if now < start:
-                        # still on the road: it arrives, finds the task done and drives back
-                        ledger.drop_planned(vid, departed)
-                        self._run = None
-                        yield timeout_at(start + trip_h)
-                        worked_h = None
-                    else:
-                        worked_h = now - start
-                        self._run = (task, start, rate, worked_h)
-                        ledger.move_last(vid, now)
-                        yield timeout(trip_h)
-                if worked_h is not None:
+            rate = op.work_rate_ha_per_h
+            start = now + trip_h
+            leave = start + run_h
+            departed = plan_run(vid, now, start, leave)
+            task.register(rate, start, leave, process)
+            self._run = (task, start, rate, run_h)
+            try:
+                yield timeout_at(start + (run_h + trip_h))
+                worked_h = run_h
+            except Interrupt:  # the fleet completed the field-task
+                now = env._now
+                if now < start:
+                    # still on the road: it arrives, finds the task done and drives back
+                    ledger.drop_planned(vid, departed)
                     self._run = None
-                    operation = task.defn.operation
-                    wheel = op.field_power_kw * worked_h
-                    if electric:  # _draw, inlined for the battery-electric powertrain
-                        battery = wheel / ce
-                        self.store = _tuple_new(Store, (self.store.battery_kwh - battery, 0.0))
-                        account.battery_drawn_kwh += battery
-                    else:
-                        draw(wheel, operation)
-                    ops = account.wheel_field_kwh
-                    ops[operation] = ops.get(operation, 0.0) + wheel
-                    account.field_area_ha += rate * worked_h
-                    account.runs += 1
-            else:  # done by the others while this vehicle was at the farm
-                set_state(vid, TRANSPORT, now)
-                yield timeout(trip_h)
-                yield timeout(trip_h)
+                    yield timeout_at(start + trip_h)
+                    worked_h = None
+                else:
+                    worked_h = now - start
+                    self._run = (task, start, rate, worked_h)
+                    ledger.move_last(vid, now)
+                    yield timeout(trip_h)
+            if worked_h is not None:
+                self._run = None
+                operation = task.defn.operation
+                wheel = op.field_power_kw * worked_h
+                if electric:  # _draw, inlined for the battery-electric powertrain
+                    battery = wheel / ce
+                    self.store = _tuple_new(Store, (self.store.battery_kwh - battery, 0.0))
+                    account.battery_drawn_kwh += battery
+                else:
+                    draw(wheel, operation)
+                ops = account.wheel_field_kwh
+                ops[operation] = ops.get(operation, 0.0) + wheel
+                account.field_area_ha += rate * worked_h
+                account.runs += 1
             road = 2.0 * trip.wheel_energy_kwh
             if electric:  # _draw, inlined for the battery-electric powertrain
                 battery = road / ce
