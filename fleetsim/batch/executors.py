@@ -63,8 +63,14 @@ class LocalExecutor:
         pool = ProcessPoolExecutor(max_workers=n, mp_context=_mp_context(), initializer=init_worker, initargs=(ctx,))
         try:
             futures = [pool.submit(run_chunk_in_worker, tuple(orders)) for orders in chunks]
-            for fut in as_completed(futures):
-                yield fut.result()
+            # as_completed keeps its own set and drops each future once yielded; dropping our list too means a
+            # chunk's tables are freed once stored (keeping every future held every result: ~2 GB for Table 3)
+            completed = as_completed(futures)
+            del futures
+            for fut in completed:
+                result = fut.result()
+                del fut
+                yield result
         finally:
             pool.shutdown(wait=True, cancel_futures=True)
 
