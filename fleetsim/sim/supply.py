@@ -162,6 +162,17 @@ class _Queueing:
         self.ledger.leave_queue()
         return unit
 
+    def _book(self, vehicle, bank: ScheduledBank, hours: float) -> simpy.Event:
+        """Book a session of ``hours`` on ``bank`` for a vehicle arriving now: its queue and service states go to
+        the ledger at their known times; returns the event of the session's end."""
+        ledger = self.ledger
+        now = self.env._now
+        start = bank.assign(now, hours, ledger)
+        if start > now:
+            ledger.set_state(vehicle.id, CHARGE_QUEUE, now)
+        ledger.set_state(vehicle.id, CHARGE, start)
+        return self._at(start + hours)
+
     def _serve(self, vehicle, bank: ChargerBank, hours: float):
         """Queue for a unit of ``bank`` (the wait is booked), hold it ``hours`` in state ``charge``, give it back."""
         env, ledger = self.env, self.ledger
@@ -209,15 +220,8 @@ class ConductiveCharging(_Queueing):
     def book(self, vehicle) -> tuple[simpy.Event, float]:
         """:meth:`replenish` in two halves for the tractor's loop (no generator): book the charge on arrival and
         return the event of its end (and what :meth:`finish` needs)."""
-        ledger = self.ledger
-        now = self.env._now
         need = self.full.battery_kwh - vehicle.store.battery_kwh
-        hours = need * self.h_per_kwh
-        start = self.chargers.assign(now, hours, ledger)
-        if start > now:
-            ledger.set_state(vehicle.id, CHARGE_QUEUE, now)
-        ledger.set_state(vehicle.id, CHARGE, start)
-        return self._at(start + hours), need
+        return self._book(vehicle, self.chargers, need * self.h_per_kwh), need
 
     def finish(self, vehicle, need: float) -> None:
         vehicle.store = self.full
@@ -472,15 +476,8 @@ class DieselPump(_Queueing):
 
     def book(self, vehicle) -> tuple[simpy.Event, float]:
         """:meth:`replenish` in two halves for the tractor's loop, as :meth:`ConductiveCharging.book`."""
-        ledger = self.ledger
-        now = self.env._now
         litres = self.full.fuel_l - vehicle.store.fuel_l
-        hours = litres * self.h_per_l
-        start = self.pumps.assign(now, hours, ledger)
-        if start > now:
-            ledger.set_state(vehicle.id, CHARGE_QUEUE, now)
-        ledger.set_state(vehicle.id, CHARGE, start)
-        return self._at(start + hours), litres
+        return self._book(vehicle, self.pumps, litres * self.h_per_l), litres
 
     def finish(self, vehicle, litres: float) -> None:
         vehicle.store = self.full
