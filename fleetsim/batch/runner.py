@@ -28,7 +28,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from fleetsim import __version__
+from fleetsim._version import __version__
 from fleetsim.batch.executors import Executor, SerialExecutor, make_executor
 from fleetsim.batch.scenarios import ScenarioYear, expand_scenarios, make_chunks
 from fleetsim.batch.store import ResultsStore, write_atomic_bytes

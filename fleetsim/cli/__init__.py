@@ -8,7 +8,7 @@ import logging
 import sys
 from collections.abc import Sequence
 
-from fleetsim import __version__
+from fleetsim._version import __version__
 from fleetsim.exceptions import FleetsimError
 
 #: Sub-command modules, each exposing ``register(subparsers)``.

@@ -36,7 +36,7 @@ from zoneinfo import ZoneInfo
 import numpy as np
 import pandas as pd
 
-from fleetsim import __version__
+from fleetsim._version import __version__
 from fleetsim.exceptions import WeatherDataError
 from fleetsim.weather.dataset import (
     PRECIPITATION_RANGE_MM_PER_H,

@@ -25,7 +25,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from fleetsim import __version__
+from fleetsim._version import __version__
 from fleetsim.exceptions import WeatherDataError
 from fleetsim.weather.dataset import (
     PRECIPITATION_RANGE_MM_PER_H,

@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
-from fleetsim import __version__
+from fleetsim._version import __version__
 from fleetsim.config.load import read_yaml, validate
 from fleetsim.exceptions import ConfigError
 from fleetsim.powertrain.series_hybrid import duty_cycle as dc
