@@ -12,11 +12,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import Field, field_validator, model_validator
+from pydantic import Discriminator, Field, Tag, field_validator, model_validator
 
 from fleetsim.config.load import read_yaml, validate
 from fleetsim.config.model import PROFILES, ModelOptions, ModelOverrides, ProfileName, apply_model, resolve_model
 from fleetsim.config.schema import FarmSpec, Spec, SystemSpec
+from fleetsim.config.sizing import SizingExperimentSpec
 from fleetsim.exceptions import ConfigError
 from fleetsim.paths import REPO_ROOT
 
@@ -84,6 +85,34 @@ class ExperimentSpec(Spec):
         return self
 
 
+def experiment_kind(value: Any) -> str:
+    """The ``kind`` of an experiment file or spec; a file without one is a fleet experiment."""
+    if isinstance(value, dict):
+        return value.get("kind", "fleet")
+    return getattr(value, "kind", "fleet")
+
+
+#: Every experiment file: a discriminated union on ``kind`` (``fleet``, the default, or ``series_hybrid_sizing``).
+AnyExperimentSpec = Annotated[
+    Annotated[ExperimentSpec, Tag("fleet")] | Annotated[SizingExperimentSpec, Tag("series_hybrid_sizing")],
+    Discriminator(experiment_kind),
+]
+#: The experiment kinds, in the order of the union.
+EXPERIMENT_KINDS: tuple[str, ...] = ("fleet", "series_hybrid_sizing")
+
+
+def load_experiment_spec(path: str | Path) -> tuple[ExperimentSpec | SizingExperimentSpec, dict[str, Any]]:
+    """Read and validate an experiment file of any kind; returns the spec and the file's raw mapping.
+
+    Raises
+    ------
+    ConfigError
+        Naming the file, the field path, the value and what is allowed (an unknown ``kind`` included).
+    """
+    data = read_yaml(path)
+    return validate(AnyExperimentSpec, data, path), data
+
+
 @dataclass(frozen=True)
 class Experiment:
     """A validated experiment with its resolved farm and paths."""
@@ -127,11 +156,9 @@ def load_experiment(path: str | Path, *, weather_override: str | Path | None = N
     from fleetsim.config.load import load_farm
 
     path = Path(path)
-    data = read_yaml(path)
-    kind = data.get("kind", "fleet")
-    if kind != "fleet":
-        raise ConfigError(path, "kind", kind, "this loader reads fleet experiments ('kind: fleet')")
-    spec = validate(ExperimentSpec, data, path)
+    spec, _ = load_experiment_spec(path)
+    if not isinstance(spec, ExperimentSpec):
+        raise ConfigError(path, "kind", spec.kind, "this loader reads fleet experiments ('kind: fleet')")
     farm_path = resolve_path(spec.farm, path)
     if not farm_path.is_file():
         raise ConfigError(path, "farm", spec.farm, f"farm file not found (looked for {farm_path})")

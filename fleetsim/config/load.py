@@ -39,13 +39,19 @@ def _value_at(data: Any, loc: tuple[Any, ...]) -> Any:
     return cur
 
 
+#: The tag of a top-level mapping without a ``kind`` (an experiment file: fleet unless it says otherwise).
+_DEFAULT_TOP_KIND = "fleet"
+
+
 def _user_loc(loc: tuple[Any, ...], data: Any) -> tuple[Any, ...]:
     """Drop the tags pydantic inserts for tagged unions (``energy_supply.conductive.chargers`` → the data has no key
-    'conductive', its ``kind`` is 'conductive'), so the path is the one the user wrote."""
+    'conductive', its ``kind`` is 'conductive'), so the path is the one the user wrote. At the top level a mapping
+    without ``kind`` carries the default tag (``fleet``: fleetsim.config.experiment.AnyExperimentSpec)."""
     clean: list[Any] = []
     cur = data
-    for part in loc:
-        if isinstance(cur, dict) and isinstance(part, str) and part not in cur and cur.get("kind") == part:
+    for i, part in enumerate(loc):
+        default = _DEFAULT_TOP_KIND if i == 0 else None
+        if isinstance(cur, dict) and isinstance(part, str) and part not in cur and cur.get("kind", default) == part:
             continue
         clean.append(part)
         if isinstance(cur, dict):
@@ -61,10 +67,12 @@ def config_error_from(exc: ValidationError, file: Any, data: Any, prefix: str = 
     """The first error of a pydantic ValidationError as a :class:`ConfigError`."""
     err = exc.errors(include_url=False)[0]
     loc = _user_loc(tuple(err.get("loc", ())), data)
+    kind = err["type"]
+    if kind == "union_tag_invalid" and str((err.get("ctx") or {}).get("discriminator", "")).endswith("()"):
+        loc = (*loc, "kind")  # a callable discriminator (an experiment's kind) reads the mapping's 'kind'
     path = field_path(loc)
     if prefix:
         path = f"{prefix}.{path}" if path != "(top level)" else prefix
-    kind = err["type"]
     if kind == "missing":
         return ConfigError(file, path, None, "a required field is missing")
     if kind == "extra_forbidden":
@@ -72,10 +80,10 @@ def config_error_from(exc: ValidationError, file: Any, data: Any, prefix: str = 
     value = _value_at(data, loc)
     if value is _MISSING:
         value = err.get("input")
-    return ConfigError(file, path, _shown(value), plain_message(err["msg"], value))
+    return ConfigError(file, path, shown_value(value), plain_message(err["msg"], value))
 
 
-def _shown(value: Any) -> Any:
+def shown_value(value: Any) -> Any:
     """A value as the message shows it: a whole mapping or list (a section of the file) only by its keys or size."""
     if isinstance(value, dict):
         small = len(value) <= 4 and all(isinstance(v, str | int | float | bool) or v is None for v in value.values())
@@ -105,9 +113,10 @@ _PLAIN = (
 
 def plain_message(msg: str, value: Any = None) -> str:
     """A pydantic message in the project's words (the field and value are shown beside it)."""
-    tag = re.match(r"Input tag '(.*)' found using '(\w+)' does not match any of the expected tags: (.*)$", msg)
-    if tag:
-        return f"{tag.group(2)} '{tag.group(1)}' is not one of {tag.group(3)}"
+    tag = re.match(r"Input tag '(.*)' found using ('\w+'|\w+\(\)) does not match any of the expected tags: (.*)$", msg)
+    if tag:  # a callable discriminator (an experiment's kind) reads the field 'kind' too
+        field = tag.group(2).strip("'") if tag.group(2).startswith("'") else "kind"
+        return f"{field} '{tag.group(1)}' is not one of {tag.group(3)}"
     for jargon, plain in _PLAIN:
         msg = msg.replace(jargon, plain)
     if isinstance(value, bool) and ("whole number" in msg or "a number" in msg):
