@@ -30,11 +30,26 @@ class Draw(NamedTuple):
     fuel_l: float = 0.0
 
 
+class LinearDraw(NamedTuple):
+    """A draw that takes ``wheel_kwh / divisor`` from one field of the store, whatever the operation.
+
+    The DES inlines such a draw on its hot path instead of calling :meth:`Powertrain.draw`; the powertrain
+    promises that ``draw`` gives the same numbers (the same single division).
+
+    store_field : "battery_kwh" or "fuel_l" — the :class:`Store` field drawn from
+    divisor : wheel energy per unit of that field [kWh/kWh] or [kWh/L]
+    """
+
+    store_field: str
+    divisor: float
+
+
 @runtime_checkable
 class Powertrain(Protocol):
     """A vehicle powertrain as the fleet DES sees it."""
 
-    #: "battery_electric", "diesel" or "series_hybrid"
+    #: The spec's ``powertrain`` kind this object was made for ("battery_electric", "diesel", "series_hybrid", …);
+    #: the key of :data:`fleetsim.powertrain.registry.POWERTRAINS`. A label for records, never a branch.
     kind: str
 
     def full_store(self) -> Store:
@@ -48,4 +63,12 @@ class Powertrain(Protocol):
 
     def draw(self, store: Store, wheel_kwh: float, operation: str | None) -> tuple[Store, Draw]:
         """Deliver ``wheel_kwh`` at the wheels for ``operation``; return the new store and what it took."""
+        ...
+
+    def linear_draw(self) -> LinearDraw | None:
+        """The draw as one division of a single store field, if it is that simple (the DES inlines it), else None.
+
+        A powertrain whose draw depends on the operation or on the store (the series hybrid) returns None and
+        the DES calls :meth:`draw`.
+        """
         ...

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from fleetsim.config.schema import VehicleSpec
-from fleetsim.powertrain.base import Draw, Store
+from fleetsim.powertrain.base import Draw, LinearDraw, Store
 
 MJ_PER_KWH = 3.6
 
@@ -43,3 +43,7 @@ class Diesel:
     def draw(self, store: Store, wheel_kwh: float, operation: str | None) -> tuple[Store, Draw]:
         litres = wheel_kwh / (self.kwh_per_l * self.chain_efficiency)
         return Store(fuel_l=store.fuel_l - litres), Draw(fuel_l=litres)
+
+    def linear_draw(self) -> LinearDraw:
+        """Litres = wheel energy / (kWh per litre × η_engine η_t): the division :meth:`draw` does."""
+        return LinearDraw("fuel_l", self.kwh_per_l * self.chain_efficiency)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from fleetsim.config.schema import VehicleSpec
-from fleetsim.powertrain.base import Draw, Store
+from fleetsim.powertrain.base import Draw, LinearDraw, Store
 
 
 @dataclass(frozen=True)
@@ -49,3 +49,7 @@ class BatteryElectric:
     def draw(self, store: Store, wheel_kwh: float, operation: str | None) -> tuple[Store, Draw]:
         battery = wheel_kwh / self.chain_efficiency
         return Store(battery_kwh=store.battery_kwh - battery), Draw(battery_kwh=battery)
+
+    def linear_draw(self) -> LinearDraw:
+        """Battery energy = wheel energy / (η_b η_m η_t): the division :meth:`draw` does."""
+        return LinearDraw("battery_kwh", self.chain_efficiency)

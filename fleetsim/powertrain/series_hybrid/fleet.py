@@ -445,6 +445,10 @@ class SeriesHybridFleetPowertrain:
                                f"in the tank, {fuel:.3f} L needed for {wheel_kwh:.3f} kWh at the wheels")
         return new, Draw(battery_kwh=battery, fuel_l=fuel)
 
+    def linear_draw(self) -> None:
+        """None: a hybrid's draw depends on the operation and on the store (charge-depleting, then -sustaining)."""
+        return None
+
     @staticmethod
     def _depleting(store: Store, wheel_kwh: float, r: OperationRates) -> tuple[float, float, float]:
         """(wheel energy [kWh], fuel [L], battery [kWh]) of the charge-depleting part of a draw of ``wheel_kwh``."""
