@@ -12,7 +12,6 @@ the chunk goes on.
 from __future__ import annotations
 
 import logging
-import math
 import signal
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -24,49 +23,18 @@ import pyarrow as pa
 from fleetsim.batch.scenarios import ScenarioYear, scenario_generator, sweep_values
 from fleetsim.config.experiment import SweepPoint
 from fleetsim.config.schema import FarmSpec
+from fleetsim.records import Record, RunRecord, StateRecord, TaskRecord, VehicleRecord, arrow_columns, arrow_fields
 from fleetsim.sim.prepare import SeasonSoil, draft_spread_factors, season_soil
 from fleetsim.weather.dataset import WeatherSeason
 
 log = logging.getLogger(__name__)
 
-#: The four tidy tables of SPEC §13.1.
+#: The four tidy tables of SPEC §13.1 (one record type each, :data:`fleetsim.records.RECORDS`).
 TABLES = ("runs", "vehicles", "tasks", "states")
 
-#: runs.parquet after the key columns: the metrics of SPEC §13.1, in order, with their Arrow types.
-RUN_METRICS: tuple[tuple[str, pa.DataType], ...] = (
-    ("status", pa.string()),
-    ("error", pa.string()),
-    ("complete", pa.bool_()),
-    ("t_d_days", pa.float64()),
-    ("t_spring_days", pa.float64()),
-    ("t_summer_days", pa.float64()),
-    ("t_autumn_days", pa.float64()),
-    ("first_workable_h", pa.float64()),
-    ("grid_energy_kwh", pa.float64()),
-    ("diesel_l", pa.float64()),
-    ("wheel_energy_kwh", pa.float64()),
-    ("charges", pa.int64()),
-    ("swaps", pa.int64()),
-    ("refuels", pa.int64()),
-    ("queue_wait_h_mean", pa.float64()),
-    ("queue_length_max", pa.int64()),
-    ("hours_per_ha", pa.float64()),
-    ("unfinished_ha", pa.float64()),
-    ("field_work_days", pa.float64()),
-    ("transport_days", pa.float64()),
-    ("charge_days", pa.float64()),
-    ("charge_queue_days", pa.float64()),
-    ("weather_days", pa.float64()),
-    ("rest_days", pa.float64()),
-    ("idle_days", pa.float64()),
-    ("workable_fraction_tillage", pa.float64()),
-    ("workable_fraction_ploughing", pa.float64()),
-    ("workable_fraction_tillage_spring", pa.float64()),
-    ("workable_fraction_ploughing_spring", pa.float64()),
-)
-
-#: Columns of the tidy tables that hold whole numbers (counts and indices); other numbers are float64.
-INT_COLUMNS = frozenset({"vehicle", "runs", "charges", "swaps", "refuels", "task", "slot", "field", "replicate"})
+#: runs.parquet after the key columns: the metrics of SPEC §13.1, in order, with their Arrow types
+#: (declared once, by :class:`fleetsim.records.RunRecord`).
+RUN_METRICS: tuple[tuple[str, pa.DataType], ...] = tuple((n, c.arrow) for n, c in RunRecord.columns())
 
 #: Internal column of the stored parts (the canonical order); dropped from the final tables.
 ORDER_COLUMN = "_order"
@@ -181,9 +149,9 @@ def run_chunk(ctx: BatchContext, orders: Sequence[int]) -> ChunkResult:
     """Run the scenario-years ``orders`` (all of one system) and return their tables."""
     from fleetsim.sim.scenario import run_scenario_year
 
-    runs: list[dict[str, Any]] = []
-    vehicles: list[tuple[ScenarioYear, list[dict[str, Any]]]] = []
-    tasks: list[tuple[ScenarioYear, list[dict[str, Any]]]] = []
+    runs: list[RunRecord] = []
+    vehicles: list[tuple[ScenarioYear, list[VehicleRecord]]] = []
+    tasks: list[tuple[ScenarioYear, list[TaskRecord]]] = []
     states: list[tuple[ScenarioYear, dict[str, np.ndarray]]] = []
     n_ok = n_error = 0
     for order in orders:
@@ -196,12 +164,10 @@ def run_chunk(ctx: BatchContext, orders: Sequence[int]) -> ChunkResult:
             res = run_scenario_year(point.farm, point.system, season, soil=soil, draft_factors=factors, model=point.model)
         except Exception as exc:  # noqa: BLE001 - any failure of one scenario-year is recorded, the batch goes on
             log.info("scenario-year %s failed: %s", sc.key, exc)
-            runs.append({"status": "error", "error": f"{type(exc).__name__}: {exc}", "complete": False})
+            runs.append(RunRecord.failed(f"{type(exc).__name__}: {exc}"))
             n_error += 1
         else:
-            row = dict(res.run)
-            row.update(status="ok", error=None)
-            runs.append(row)
+            runs.append(res.run)
             vehicles.append((sc, res.vehicles))
             tasks.append((sc, res.tasks))
             if ctx.keep_states:
@@ -210,8 +176,8 @@ def run_chunk(ctx: BatchContext, orders: Sequence[int]) -> ChunkResult:
     scs = [ctx.scenarios[o] for o in orders]
     tables = {
         "runs": _runs_table(ctx, scs, runs),
-        "vehicles": _records_table(ctx, vehicles),
-        "tasks": _records_table(ctx, tasks),
+        "vehicles": _records_table(ctx, VehicleRecord, vehicles),
+        "tasks": _records_table(ctx, TaskRecord, tasks),
         "states": _states_table(ctx, states),
     }
     return ChunkResult(tuple(orders), tables, n_ok, n_error)
@@ -235,7 +201,7 @@ def key_fields(ctx: BatchContext) -> list[pa.Field]:
 
 def runs_schema(ctx: BatchContext) -> pa.Schema:
     """The schema of runs.parquet (SPEC §13.1)."""
-    return pa.schema([*key_fields(ctx), *(pa.field(n, t) for n, t in RUN_METRICS)])
+    return pa.schema([*key_fields(ctx), *arrow_fields(RunRecord)])
 
 
 def _keys(ctx: BatchContext, sc: ScenarioYear) -> list[Any]:
@@ -253,75 +219,32 @@ def _key_columns(ctx: BatchContext, items: Sequence[tuple[ScenarioYear, int]]) -
     return out
 
 
-def _value(v: Any, t: pa.DataType) -> Any:
-    if v is None:
-        return None
-    if pa.types.is_integer(t):
-        return None if isinstance(v, float) and math.isnan(v) else int(v)
-    if pa.types.is_floating(t):
-        return float(v)
-    if pa.types.is_boolean(t):
-        return bool(v)
-    return str(v)
-
-
-def _runs_table(ctx: BatchContext, scs: Sequence[ScenarioYear], rows: Sequence[dict[str, Any]]) -> pa.Table:
+def _runs_table(ctx: BatchContext, scs: Sequence[ScenarioYear], rows: Sequence[RunRecord]) -> pa.Table:
     cols = _key_columns(ctx, [(sc, 1) for sc in scs])
-    for name, t in RUN_METRICS:
-        default = math.nan if pa.types.is_floating(t) else None
-        cols[name] = pa.array([_value(r.get(name, default), t) for r in rows], type=t)
+    cols.update(arrow_columns(RunRecord, rows))
     schema = runs_schema(ctx).append(pa.field(ORDER_COLUMN, pa.int64()))
     return pa.table(cols, schema=schema)
 
 
-def _column_type(name: str, values: Sequence[Any]) -> pa.DataType:
-    if name in INT_COLUMNS:
-        return pa.int64()
-    if values and all(isinstance(v, bool | np.bool_) for v in values):
-        return pa.bool_()
-    if values and all(isinstance(v, str) for v in values):
-        return pa.string()
-    return pa.float64()
+def _records_table(ctx: BatchContext, record: type[Record], items: Sequence[tuple[ScenarioYear, Sequence[Record]]]) -> pa.Table:
+    """A tidy table of per-vehicle or per-task records: the key columns, then the record's declared columns.
 
-
-def _records_table(ctx: BatchContext, items: Sequence[tuple[ScenarioYear, list[dict[str, Any]]]]) -> pa.Table:
-    """A tidy table of per-vehicle or per-task records (their own ``system``/``season`` keys are replaced).
-
-    Column types follow fixed rules (:data:`INT_COLUMNS` int64, text string, flags bool, other numbers float64),
-    so every chunk gives the same schema.
+    A chunk without records (every run failed) has the key columns only; the store writes no part for it.
     """
     cols = _key_columns(ctx, [(sc, len(recs)) for sc, recs in items])
-    records = [r for _, recs in items for r in recs]
-    names = list(dict.fromkeys(k for r in records for k in r if k not in ("system", "season")))
-    try:
-        inferred = pa.Table.from_pylist(records)
-    except (pa.ArrowInvalid, pa.ArrowTypeError):
-        inferred = None
-    for name in names:
-        col = inferred.column(name) if inferred is not None and name in inferred.column_names else None
-        if col is not None and (pa.types.is_integer(col.type) or pa.types.is_floating(col.type)):
-            t = pa.int64() if name in INT_COLUMNS else pa.float64()
-            cols[name] = col.cast(t)
-        elif col is not None and (pa.types.is_string(col.type) or pa.types.is_boolean(col.type)) and name not in INT_COLUMNS:
-            cols[name] = col
-        else:
-            values = [r.get(name) for r in records]
-            t = _column_type(name, [v for v in values if v is not None])
-            cols[name] = pa.array([_value(v, t) for v in values], type=t)
+    rows = [r for _, recs in items for r in recs]
+    if rows:
+        cols.update(arrow_columns(record, rows))
     return pa.table(cols)
 
 
 def _states_table(ctx: BatchContext, items: Sequence[tuple[ScenarioYear, dict[str, np.ndarray]]]) -> pa.Table:
+    """The state changes (:class:`~fleetsim.records.StateRecord` columns, handed over as arrays)."""
     cols = _key_columns(ctx, [(sc, len(st["vehicle"])) for sc, st in items])
-
-    def cat(name: str, dtype: Any) -> np.ndarray:
-        parts = [np.asarray(st[name], dtype=dtype) for _, st in items]
-        return np.concatenate(parts) if parts else np.array([], dtype=dtype)
-
-    cols["vehicle"] = pa.array(cat("vehicle", np.int64), type=pa.int64())
-    cols["state"] = pa.array(cat("state", object), type=pa.string())
-    cols["start_h"] = pa.array(cat("start_h", np.float64), type=pa.float64())
-    cols["end_h"] = pa.array(cat("end_h", np.float64), type=pa.float64())
+    for f in arrow_fields(StateRecord):
+        dtype = object if pa.types.is_string(f.type) else f.type.to_pandas_dtype()
+        parts = [np.asarray(st[f.name], dtype=dtype) for _, st in items]
+        cols[f.name] = pa.array(np.concatenate(parts) if parts else np.array([], dtype=dtype), type=f.type)
     return pa.table(cols)
 
 

@@ -13,8 +13,8 @@ from itertools import chain
 import numpy as np
 
 from fleetsim.exceptions import InvariantError
+from fleetsim.records import STATES, StateRecord, VehicleRecord
 
-STATES: tuple[str, ...] = ("idle", "rest", "weather", "transport", "field_work", "charge_queue", "charge")
 STATE_INDEX = {s: i for i, s in enumerate(STATES)}
 IDLE, REST, WEATHER, TRANSPORT, FIELD_WORK, CHARGE_QUEUE, CHARGE = range(len(STATES))
 
@@ -161,6 +161,30 @@ class Ledger:
         out = out.reshape(self.n_vehicles, n_states)
         self._hours = (self._table, out)
         return out.copy()
+
+    def state_columns(self) -> dict[str, np.ndarray]:
+        """The ``states`` table of the run: one array per :class:`~fleetsim.records.StateRecord` field."""
+        veh, st, start, end = self.state_table()
+        columns = {"vehicle": veh, "state": np.array(STATES, dtype=object)[st], "start_h": start, "end_h": end}
+        StateRecord.check_columns(columns)
+        return columns
+
+    def vehicle_records(self) -> list[VehicleRecord]:
+        """One :class:`~fleetsim.records.VehicleRecord` per vehicle: its state hours and its account's totals."""
+        hours = self.state_hours()
+        out = []
+        for v, a in enumerate(self.accounts):
+            row: dict[str, object] = {"vehicle": v}
+            for i, s in enumerate(STATES):
+                row[f"{s}_h"] = float(hours[v, i])
+            row.update(
+                runs=a.runs, charges=a.charges, swaps=a.swaps, refuels=a.refuels,
+                field_area_ha=a.field_area_ha, wheel_road_kwh=a.wheel_road_kwh,
+                wheel_field_kwh=sum(a.wheel_field_kwh.values()), battery_drawn_kwh=a.battery_drawn_kwh,
+                diesel_l=a.fuel_drawn_l,
+            )
+            out.append(VehicleRecord.from_mapping(row))
+        return out
 
     # ------------------------------------------------------------------ invariants
     def check_time(self, tol_h: float = 1e-6) -> None:

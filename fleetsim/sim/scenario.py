@@ -24,6 +24,7 @@ from fleetsim.exceptions import InvariantError
 from fleetsim.physics.battery import capacity_factor, coefficients_for
 from fleetsim.physics.road import authors_road_speed_kmh
 from fleetsim.powertrain import make_powertrain
+from fleetsim.records import RunRecord, TaskRecord, VehicleRecord
 from fleetsim.sim.dispatch import Period, SlotThenField
 from fleetsim.sim.ledger import STATES, Ledger
 from fleetsim.sim.prepare import SPRING_HOURS, SeasonSoil, field_operations, road_trips, season_soil
@@ -70,12 +71,18 @@ class FleetEnv(simpy.Environment):
 
 @dataclass
 class ScenarioResult:
-    """Tidy records of one scenario-year."""
+    """The output records of one scenario-year (:mod:`fleetsim.records`).
 
-    run: dict[str, Any]
-    vehicles: list[dict[str, Any]]
-    tasks: list[dict[str, Any]]
+    ``states``: one array per :class:`~fleetsim.records.StateRecord` field; ``simulated_h``: the span the DES ran
+    [h] (the season end, or earlier when every task was done) — every vehicle's state hours sum to it; it is not a
+    column of ``runs``.
+    """
+
+    run: RunRecord
+    vehicles: list[VehicleRecord]
+    tasks: list[TaskRecord]
     states: dict[str, np.ndarray]
+    simulated_h: float
     events: int = 0
     extra: dict[str, Any] = field(default_factory=dict)
 
@@ -311,82 +318,73 @@ def _period_days(p: Period, stop_h: float) -> float:
 
 
 def _records(farm, system, season, soil, ledger: Ledger, tasks, periods, tractors, stop_h: float, events: int) -> ScenarioResult:
+    """The run's output records (:mod:`fleetsim.records`): its run, vehicle and task records and its state columns."""
+    unfinished_ha = [t.remaining_at_end() for t in tasks]
+    wheel_ops: dict[str, float] = {}
+    for a in ledger.accounts:
+        for k, val in a.wheel_field_kwh.items():
+            wheel_ops[k] = wheel_ops.get(k, 0.0) + val
+    return ScenarioResult(run=run_record(farm, soil, ledger, tasks, periods, stop_h, unfinished_ha),
+                          vehicles=ledger.vehicle_records(), tasks=task_records(tasks, unfinished_ha),
+                          states=ledger.state_columns(), simulated_h=stop_h, events=events,
+                          extra={"wheel_field_kwh_by_operation": wheel_ops})
+
+
+def run_record(farm: FarmSpec, soil: SeasonSoil, ledger: Ledger, tasks: list[FieldTask], periods: list[Period],
+               stop_h: float, unfinished_ha: list[float]) -> RunRecord:
+    """The :class:`~fleetsim.records.RunRecord` of a finished run (SPEC §11); a metric the record does not declare,
+    or one it declares and this leaves out, raises :class:`~fleetsim.records.RecordFieldError`.
+
+    ``unfinished_ha``: each task's area left at ``stop_h`` [ha] (``FieldTask.remaining_at_end``, in task order)."""
     hours = ledger.state_hours()
     days = hours / 24.0
-    complete = all(t.completed_h is not None for t in tasks)
-    active_h = active_hours(periods, stop_h)
     by_name = {p.name: p for p in periods}
     spring = periods[0] if periods else None
-    first_workable = soil.tillage.next_workable_time_h(0.0)
-    unfinished = {t.defn.index: t.remaining_at_end() for t in tasks}
     field_transport_h = hours[:, STATES.index("field_work")].sum() + hours[:, STATES.index("transport")].sum()
     waits = ledger.queue_waits
     acc = ledger.accounts
-    wheel_kwh = sum(a.wheel_road_kwh + sum(a.wheel_field_kwh.values()) for a in acc)
     spring_end = min(SPRING_HOURS, soil.n_hours)
     run: dict[str, Any] = {
-        "system": system.name,
-        "season": season.label,
-        "complete": complete,
-        "t_d_days": active_h / 24.0,
+        "complete": all(t.completed_h is not None for t in tasks),
+        "t_d_days": active_hours(periods, stop_h) / 24.0,
         "t_spring_days": (
             (spring.tasks_done_h - spring.opened_h) / 24.0
             if spring is not None and spring.tasks_done_h is not None and spring.opened_h is not None else math.nan
         ),
         "t_summer_days": _period_days(by_name["summer"], stop_h) if "summer" in by_name else math.nan,
         "t_autumn_days": _period_days(by_name["autumn"], stop_h) if "autumn" in by_name else math.nan,
-        "first_workable_h": first_workable,
+        "first_workable_h": soil.tillage.next_workable_time_h(0.0),
         "grid_energy_kwh": ledger.grid_kwh,
         "diesel_l": sum(a.fuel_drawn_l for a in acc),
-        "wheel_energy_kwh": wheel_kwh,
+        "wheel_energy_kwh": sum(a.wheel_road_kwh + sum(a.wheel_field_kwh.values()) for a in acc),
         "charges": sum(a.charges for a in acc),
         "swaps": sum(a.swaps for a in acc),
         "refuels": sum(a.refuels for a in acc),
         "queue_wait_h_mean": float(np.mean(waits)) if waits else 0.0,
         "queue_length_max": ledger.queue_length_max,
         "hours_per_ha": field_transport_h / farm.total_area_ha,
-        "unfinished_ha": sum(unfinished.values()),
+        "unfinished_ha": sum(unfinished_ha),
     }
     for i, s in enumerate(STATES):
-        key = "field_work_days" if s == "field_work" else f"{s}_days"
-        run[key] = float(days[:, i].mean())
+        run[f"{s}_days"] = float(days[:, i].mean())
     run["workable_fraction_tillage"] = soil.tillage.workable_fraction()
     run["workable_fraction_ploughing"] = soil.ploughing.workable_fraction()
     run["workable_fraction_tillage_spring"] = soil.tillage.workable_fraction(0, spring_end)
     run["workable_fraction_ploughing_spring"] = soil.ploughing.workable_fraction(0, spring_end)
-    run["simulated_h"] = stop_h
+    return RunRecord.from_mapping(run)
 
-    vehicles = []
-    for v, a in enumerate(acc):
-        row: dict[str, Any] = {"system": system.name, "season": season.label, "vehicle": v}
-        for i, s in enumerate(STATES):
-            row[f"{s}_h"] = float(hours[v, i])
-        row.update(
-            runs=a.runs, charges=a.charges, swaps=a.swaps, refuels=a.refuels,
-            field_area_ha=a.field_area_ha, wheel_road_kwh=a.wheel_road_kwh,
-            wheel_field_kwh=sum(a.wheel_field_kwh.values()), battery_drawn_kwh=a.battery_drawn_kwh,
-            diesel_l=a.fuel_drawn_l,
-        )
-        vehicles.append(row)
 
-    task_rows = []
-    for t in tasks:
-        d = t.defn
-        wheel_by_op = t.op
-        task_rows.append({
-            "system": system.name, "season": season.label, "task": d.index, "period": d.period, "slot": d.slot,
-            "field": d.field_n, "crop": d.crop, "operation": d.operation, "extra": d.extra, "area_ha": d.area_ha,
-            "distance_km": d.distance_km, "width_m": wheel_by_op.width_m, "field_power_kw": wheel_by_op.field_power_kw,
-            "work_rate_ha_per_h": wheel_by_op.work_rate_ha_per_h,
-            "opened_h": t.opened_h if t.opened_h is not None else math.nan,
-            "completed_h": t.completed_h if t.completed_h is not None else math.nan,
-            "unfinished_ha": unfinished[d.index],
-        })
-    veh, st, start, end = ledger.state_table()
-    states = {"vehicle": veh, "state": np.array(STATES, dtype=object)[st], "start_h": start, "end_h": end}
-    wheel_ops: dict[str, float] = {}
-    for a in acc:
-        for k, val in a.wheel_field_kwh.items():
-            wheel_ops[k] = wheel_ops.get(k, 0.0) + val
-    return ScenarioResult(run=run, vehicles=vehicles, tasks=task_rows, states=states, events=events,
-                          extra={"wheel_field_kwh_by_operation": wheel_ops})
+def task_records(tasks: list[FieldTask], unfinished_ha: list[float]) -> list[TaskRecord]:
+    """One :class:`~fleetsim.records.TaskRecord` per field-task, in the task list's order."""
+    out = []
+    for t, left_ha in zip(tasks, unfinished_ha, strict=True):
+        d, op = t.defn, t.op
+        out.append(TaskRecord(
+            task=d.index, period=d.period, slot=d.slot, field=d.field_n, crop=d.crop, operation=d.operation,
+            extra=d.extra, area_ha=d.area_ha, distance_km=d.distance_km, width_m=op.width_m,
+            field_power_kw=op.field_power_kw, work_rate_ha_per_h=op.work_rate_ha_per_h,
+            opened_h=t.opened_h if t.opened_h is not None else math.nan,
+            completed_h=t.completed_h if t.completed_h is not None else math.nan,
+            unfinished_ha=left_ha,
+        ))
+    return out

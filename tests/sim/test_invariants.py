@@ -74,10 +74,10 @@ def test_random_scenarios_keep_their_invariants(case):
     worked = sum(v["field_area_ha"] for v in res.vehicles)
     assert abs(worked + run["unfinished_ha"] - required) < 1e-6 * required
     hours = np.array([[v[f"{s}_h"] for s in STATES] for v in res.vehicles])
-    assert np.allclose(hours.sum(axis=1), run["simulated_h"], rtol=0, atol=1e-6)
+    assert np.allclose(hours.sum(axis=1), res.simulated_h, rtol=0, atol=1e-6)
     assert np.all(hours >= -1e-12)
     if run["complete"]:
-        assert run["t_d_days"] * 24 <= run["simulated_h"] + 1e-9
+        assert run["t_d_days"] * 24 <= res.simulated_h + 1e-9
         assert run["unfinished_ha"] == 0.0
     # states never overlap per vehicle: intervals are contiguous
     s = res.states
