@@ -211,8 +211,8 @@ class TaskRecord(Record):
     table: ClassVar[str] = "tasks"
 
     task: int = _i64("the task's index in the season's task list")
-    period: str = _str("the calendar period (spring, summer, autumn)")
-    slot: int = _i64("the operation's place in its period's order")
+    period: str = _str("the farm's period the slot belongs to (e.g. spring, summer, autumn)")
+    slot: int = _i64("the slot of the farm's slot table (work order), from 1")
     field: int = _i64("the field's number on the farm")
     crop: str = _str("the field's crop")
     operation: str = _str("the field operation (implement)")
@@ -294,10 +294,14 @@ def arrow_columns(record: type[Record], rows: Sequence[Record]) -> dict[str, pa.
 
 
 # ---------------------------------------------------------------------------------------------------------- docs
+#: What the doc tables show for a column without a unit (text, flags, counts).
+_NO_UNIT = "–"
+
 _ARROW_NAMES = {pa.float64(): "float64", pa.int64(): "int64", pa.string(): "string", pa.bool_(): "bool"}
 
 
-def _type_name(t: pa.DataType) -> str:
+def type_name(t: pa.DataType) -> str:
+    """The name the doc tables give an Arrow type (``float64``, ``int64``, ``string``, ``bool``)."""
     return _ARROW_NAMES.get(t, str(t))
 
 
@@ -305,7 +309,7 @@ def markdown_table(record: type[Record]) -> str:
     """The column table of ``record`` for docs/batch.md: ``| column | type | unit | description |``."""
     lines = ["| column | type | unit | description |", "|---|---|---|---|"]
     for name, col in record.columns():
-        lines.append(f"| `{name}` | {_type_name(col.arrow)} | {col.unit} | {col.description} |")
+        lines.append(f"| `{name}` | {type_name(col.arrow)} | {col.unit or _NO_UNIT} | {col.description} |")
     return "\n".join(lines)
 
 
@@ -336,7 +340,8 @@ def parse_doc_tables(text: str) -> dict[str, list[tuple[str, str, str, str]]]:
         rows = []
         for line in m.group(2).splitlines()[2:]:
             cells = [c.strip() for c in line.strip().strip("|").split(" | ")]
-            rows.append((cells[0].strip("`"), cells[1], cells[2], " | ".join(cells[3:])))
+            unit = "" if cells[2] == _NO_UNIT else cells[2]
+            rows.append((cells[0].strip("`"), cells[1], unit, " | ".join(cells[3:])))
         out[m.group(1)] = rows
     return out
 
