@@ -1,18 +1,19 @@
-"""The ``fleetsim`` command. Each sub-command lives in its own module with a ``register(subparsers)``."""
+"""The ``fleetsim`` command: a thin shell over the public functions of fleetsim.batch, fleetsim.report,
+fleetsim.weather and fleetsim.bench. Each sub-command lives in its own module with a ``register(subparsers)``."""
 
 from __future__ import annotations
 
 import argparse
-import importlib
 import logging
 import sys
 from collections.abc import Sequence
 
 from fleetsim._version import __version__
+from fleetsim.cli import bench, report, run, weather
 from fleetsim.exceptions import FleetsimError
 
-#: Sub-command modules, each exposing ``register(subparsers)``.
-_COMMAND_MODULES = ("run", "weather", "report", "bench")
+#: Sub-command modules, each exposing ``register(subparsers)``, in the order ``fleetsim --help`` lists them.
+_COMMAND_MODULES = (run, weather, report, bench)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -28,8 +29,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("-v", "--verbose", action="store_true", help="log diagnostics to stderr")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
-    for name in _COMMAND_MODULES:
-        importlib.import_module(f"fleetsim.cli.{name}").register(sub)
+    for module in _COMMAND_MODULES:
+        module.register(sub)
     return parser
 
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import logging
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Any, Literal
 
@@ -37,7 +38,11 @@ class NotFleetResults(ReportError):
 
 @dataclass(frozen=True)
 class Results:
-    """The stored results of one fleet experiment, as the report sees them.
+    """The stored results of one fleet experiment (``Results.open(folder)``), as the report and a notebook see them.
+
+    The run table is read at once; :attr:`vehicles`, :attr:`tasks` and :attr:`states` are read from their Parquet
+    files when first used (``states.parquet`` can be large), :meth:`summary` reads ``summary.csv``. Their columns:
+    ``docs/batch.md`` (declared by :mod:`fleetsim.records`).
 
     Attributes
     ----------
@@ -64,6 +69,49 @@ class Results:
     applying: dict[str, tuple[str, ...]] = field(default_factory=dict)
     base: dict[str, dict[str, Any]] = field(default_factory=dict)
     base_source: str = ""
+
+    @classmethod
+    def open(cls, out_dir: str | Path) -> Results:
+        """The results stored in ``out_dir`` (the output folder of ``fleetsim run`` or :func:`fleetsim.run`);
+        raises like :func:`load_results`."""
+        return load_results(Path(out_dir))
+
+    @cached_property
+    def vehicles(self) -> pd.DataFrame:
+        """``vehicles.parquet``: one row per vehicle and scenario-year (empty when absent)."""
+        return self._table("vehicles")
+
+    @cached_property
+    def tasks(self) -> pd.DataFrame:
+        """``tasks.parquet``: one row per field-task and scenario-year (empty when absent)."""
+        return self._table("tasks")
+
+    @cached_property
+    def states(self) -> pd.DataFrame:
+        """``states.parquet``: every state change of every vehicle (empty when absent or left out, ``states: false``)."""
+        return self._table("states")
+
+    def summary(self) -> pd.DataFrame:
+        """``summary.csv``: per system and sweep point, the statistics over the seasons (docs/batch.md).
+
+        Raises :class:`ReportError` when the folder has no ``summary.csv``.
+        """
+        path = self.out_dir / "summary.csv"
+        if not path.is_file():
+            raise ReportError(f"{path}: no summary table here (written by `fleetsim run` at the end of a batch)")
+        return pd.read_csv(path)
+
+    def _table(self, name: str) -> pd.DataFrame:
+        path = self.out_dir / f"{name}.parquet"
+        if not path.is_file():
+            return pd.DataFrame()
+        try:
+            table = pd.read_parquet(path)
+        except Exception as exc:  # pyarrow raises several types for unreadable files
+            raise ReportError(f"{path}: cannot read the {name} table: {exc}") from exc
+        if "system" in table.columns:
+            table["system"] = table["system"].astype(str)
+        return table
 
     @property
     def ok(self) -> pd.DataFrame:
