@@ -66,7 +66,7 @@ def raw_simpy_timeouts_per_s(n_timeouts: int = 200_000, n_processes: int = 4) ->
 def _base_case_times(exp, seasons) -> tuple[dict[str, float], float, int, float]:
     """Median DES time per scenario-year per system [ms], median soil time [ms], events and DES seconds."""
     from fleetsim.config.experiment import expand_points
-    from fleetsim.sim.prepare import season_soil
+    from fleetsim.inputs.soil import season_soil
     from fleetsim.sim.scenario import run_scenario_year
 
     points = expand_points(exp)

@@ -23,8 +23,9 @@ import pyarrow as pa
 from fleetsim.batch.scenarios import ScenarioYear, scenario_generator, sweep_values
 from fleetsim.config.experiment import SweepPoint
 from fleetsim.config.schema import FarmSpec
+from fleetsim.inputs.fieldwork import draft_spread_factors
+from fleetsim.inputs.soil import SeasonSoil, season_soil
 from fleetsim.records import Record, RunRecord, StateRecord, TaskRecord, VehicleRecord, arrow_columns, arrow_fields
-from fleetsim.sim.prepare import SeasonSoil, draft_spread_factors, season_soil
 from fleetsim.weather.dataset import WeatherSeason
 
 log = logging.getLogger(__name__)
@@ -131,7 +132,7 @@ def run_chunk_in_worker(orders: Sequence[int]) -> ChunkResult:
 def season_soil_cached(token: str, farm: FarmSpec, season_index: int, season: WeatherSeason) -> SeasonSoil:
     """The season's workability for the farm's soil settings, computed once per worker process.
 
-    Unlike the bounded cache of :func:`fleetsim.sim.prepare.season_soil`, this one holds every selected season of
+    Unlike the bounded cache of :func:`fleetsim.inputs.soil.season_soil`, this one holds every selected season of
     the batch (a few hundred kB each), so runs of hundreds of seasons do not recompute the balance per point.
     """
     soil_key = farm.model_dump_json(include={"soil", "soil_model", "workability"})

@@ -20,6 +20,7 @@ from fleetsim.config.schema import FarmSpec, Spec, SystemSpec
 from fleetsim.config.sizing import SizingExperimentSpec
 from fleetsim.exceptions import ConfigError
 from fleetsim.paths import REPO_ROOT
+from fleetsim.refdata.implements import implements_file
 
 
 class SweepParameter(Spec):
@@ -163,56 +164,18 @@ def load_experiment(path: str | Path, *, weather_override: str | Path | None = N
     if not farm_path.is_file():
         raise ConfigError(path, "farm", spec.farm, f"farm file not found (looked for {farm_path})")
     farm = load_farm(farm_path)
-    from fleetsim.sim.prepare import implements_path
-
-    if not implements_path(farm).is_file():
+    if not implements_file(farm.implements).is_file():
         raise ConfigError(farm_path, "implements", farm.implements,
-                          f"implement set not found (looked for {implements_path(farm)})")
+                          f"implement set not found (looked for {implements_file(farm.implements)})")
     weather = Path(weather_override) if weather_override is not None else resolve_path(spec.weather, path)
     if not weather.is_dir():
         field = "--weather" if weather_override is not None else "weather"
         raise ConfigError(path, field, str(weather_override or spec.weather), "weather dataset folder not found")
     exp = Experiment(spec=spec, path=path, farm=farm, farm_path=farm_path, weather_path=weather)
-    # Every sweep point must build valid specs and feasible implements: check them all now, before anything runs.
-    check_points(exp, expand_points(exp))
+    # Every sweep point must build valid specs: check them all now, before anything runs. Whether its implements
+    # and stores can work is checked by batch planning (fleetsim.batch.checks.check_experiment: it needs the physics).
+    expand_points(exp)
     return exp
-
-
-def check_points(exp: Experiment, points: list[SweepPoint]) -> None:
-    """Match every operation's implement to every system's vehicles (SPEC §5); an impossible match (a ``fixed``
-    width needing more than P_V, a missing implement) is a ConfigError naming the system's field."""
-    from fleetsim.exceptions import PhysicsError
-    from fleetsim.sim.prepare import field_operations
-    from fleetsim.sim.scenario import unreachable_task
-
-    seen: set[tuple[str, float, float]] = set()
-    for p in points:
-        v = p.system.vehicles
-        key = (p.farm.model_dump_json(), v.power_kw, v.mass_kg)
-        if key in seen:
-            continue
-        seen.add(key)
-        try:
-            field_operations(p.farm, v)
-        except PhysicsError as exc:
-            raise ConfigError(
-                exp.path, f"systems[{p.system.name}].vehicles.power_kw", v.power_kw,
-                f"{exc} (farm {exp.farm_path.name}: width_rule {p.farm.width_rule!r}, implements {p.farm.implements!r})",
-            ) from None
-    # a store too small for one field run fails in every season: reject the point now
-    checked: set[tuple[str, str, str]] = set()
-    for p in points:
-        key = (p.farm.model_dump_json(), p.system.vehicles.model_dump_json(), p.model.model_dump_json())
-        if key in checked:
-            continue
-        checked.add(key)
-        problem = unreachable_task(p.farm, p.system, p.model)
-        if problem is not None:
-            v = p.system.vehicles
-            store, value = (("battery.rated_kwh", v.battery.rated_kwh) if v.battery is not None
-                            else ("diesel.tank_l", v.diesel.tank_l if v.diesel is not None else None))
-            where = "" if not p.values else " at the sweep point " + ", ".join(f"{k} = {val}" for k, val in p.values)
-            raise ConfigError(exp.path, f"systems[{p.system.name}].vehicles.{store}", value, problem + where)
 
 
 # --------------------------------------------------------------------------- sweeps

@@ -11,14 +11,12 @@ the acceleration is spent there. Everything is in closed form and vectorised ove
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-from fleetsim.physics.fieldwork import KMH_PER_M_S, load_physics_defaults
+from fleetsim.physics.forces import KMH_PER_M_S, road_resistance_force_n
 
 ArrayLike = npt.ArrayLike
 FloatOrArray = float | np.ndarray
@@ -149,16 +147,26 @@ def trip_wheel_energy_kwh(
 
     accel_j = f_rr * ramp_m + 0.5 * m * v_p**2 + k * v_p**3 * t_r / 4.0
     cruise_j = (f_rr + k * v_p**2) * cruise_m
+    decel_j = _deceleration_energy_j(v_p, m, a, f_rr, k)
+    return _out((accel_j + cruise_j + decel_j) / J_PER_KWH)
 
-    # Below v_lo (k v_lo² = m a − F_rr) the resistances alone decelerate faster than a: the vehicle brakes.
+
+def _deceleration_energy_j(
+    peak_speed_m_s: np.ndarray, mass_kg: np.ndarray, decel_m_s2: float, rolling_force_n: np.ndarray, drag_k: float
+) -> np.ndarray:
+    """Drive energy while decelerating from v_p to 0 at a, no recuperation [J] (the last term of
+    :func:`trip_wheel_energy_kwh`): (1/a) [(F_rr − m a)(v_p² − v_lo²)/2 + k (v_p⁴ − v_lo⁴)/4].
+
+    ``drag_k`` is k = ½ ρ C_D A [kg/m]; below v_lo (k v_lo² = m a − F_rr) the resistances alone decelerate faster
+    than a and the vehicle brakes.
+    """
+    v_p, m, a, f_rr, k = peak_speed_m_s, mass_kg, decel_m_s2, rolling_force_n, drag_k
     braking_force = np.maximum(m * a - f_rr, 0.0)
     brakes_throughout = (braking_force > 0) & (braking_force >= k * v_p**2)
     v_lo_sq = np.divide(braking_force, k if k > 0 else 1.0, out=np.zeros(np.shape(v_p)),
                         where=~brakes_throughout)
     v_lo_sq = np.where(brakes_throughout, v_p**2, v_lo_sq)
-    decel_j = ((f_rr - m * a) * (v_p**2 - v_lo_sq) / 2.0 + k * (v_p**4 - v_lo_sq**2) / 4.0) / a
-
-    return _out((accel_j + cruise_j + decel_j) / J_PER_KWH)
+    return ((f_rr - m * a) * (v_p**2 - v_lo_sq) / 2.0 + k * (v_p**4 - v_lo_sq**2) / 4.0) / a
 
 
 @dataclass(frozen=True)
@@ -250,29 +258,17 @@ def constant_speed_trip(
     """
     if not (distance_km >= 0 and np.isfinite(distance_km)):
         raise ValueError("distance_km must be finite and ≥ 0")
-    v = speed_kmh / KMH_PER_M_S
-    force_n = rolling_resistance * mass_kg * g_m_s2 + 0.5 * air_density_kg_m3 * drag_coefficient * frontal_area_m2 * v**2
+    force_n = road_resistance_force_n(
+        mass_kg,
+        speed_kmh,
+        rolling_resistance=rolling_resistance,
+        drag_coefficient=drag_coefficient,
+        frontal_area_m2=frontal_area_m2,
+        air_density_kg_m3=air_density_kg_m3,
+        g_m_s2=g_m_s2,
+    )
     return RoadTrip(
         distance_km=float(distance_km),
         time_h=float(distance_km / speed_kmh),
         wheel_energy_kwh=float(force_n * distance_km * 1000.0 / J_PER_KWH),
     )
-
-
-def road_constants(defaults: Mapping[str, Any] | None = None) -> dict[str, float]:
-    """Keywords of :func:`trip_wheel_energy_kwh` / :func:`road_trip` from data/physics_defaults.yaml.
-
-    ``accel_time_min`` becomes ``accel_time_h``; ``road_gradient_deg`` must be 0 (the road model has none).
-    """
-    d = defaults if defaults is not None else load_physics_defaults()
-    if float(d.get("road_gradient_deg", 0.0)) != 0.0:
-        raise ValueError("road_gradient_deg: the road model has no gradient; only 0 is supported")
-    return {
-        "cruise_speed_kmh": float(d["road_cruise_speed_kmh"]),
-        "accel_time_h": float(d["accel_time_min"]) / 60.0,
-        "rolling_resistance": float(d["rolling_resistance_road"]),
-        "drag_coefficient": float(d["drag_coefficient"]),
-        "frontal_area_m2": float(d["frontal_area_m2"]),
-        "air_density_kg_m3": float(d["air_density_kg_m3"]),
-        "g_m_s2": float(d["g_m_s2"]),
-    }

@@ -13,17 +13,13 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from fleetsim.exceptions import ConfigError
-from fleetsim.physics.soil import SoilParameters, get_soil, season_water_balance
-
-if TYPE_CHECKING:
-    from fleetsim.weather.dataset import WeatherSeason
+from fleetsim.physics.soil_parameters import SoilParameters
 
 #: What a workability criterion may be (for error messages).
 ALLOWED_CRITERIA = (
@@ -39,7 +35,7 @@ _NAMED = {"fc": "field_capacity_mm", "field_capacity": "field_capacity_mm", "pla
 
 def threshold_mm(
     criterion: str | float,
-    soil: SoilParameters | str,
+    soil: SoilParameters,
     *,
     file: Any = "<workability criteria>",
     field: str = "threshold",
@@ -50,7 +46,7 @@ def threshold_mm(
     ----------
     criterion : ``"0.85*FC"`` (any factor times FC, also ``"0.85 × FC"``), ``"FC"`` / ``"field_capacity"``,
         ``"plastic_limit"``, or a moisture in mm (``92.4``, ``"92.4"``, ``"92.4 mm"``). Case-insensitive.
-    soil : the soil (or its name) whose FC and plastic limit the criterion refers to.
+    soil : the soil whose FC and plastic limit the criterion refers to.
     file, field : where the criterion came from, for the error message.
 
     Returns
@@ -61,7 +57,6 @@ def threshold_mm(
     ------
     ConfigError : the criterion is none of the above, or not a positive finite moisture.
     """
-    soil = get_soil(soil)
     value: float | None = None
     if isinstance(criterion, bool):
         value = None
@@ -187,29 +182,3 @@ class Workability:
         if not 0 <= start < end <= self.n_hours:
             raise ValueError(f"need 0 ≤ start_h < end_h ≤ {self.n_hours}, got start_h={start_h}, end_h={end_h}")
         return float(np.count_nonzero(self.mask[start:end])) / (end - start)
-
-
-def season_workability(
-    season: WeatherSeason,
-    soil: SoilParameters | str,
-    criteria: Mapping[str, str | float],
-    **balance_kw: Any,
-) -> dict[str, Workability]:
-    """Run the season's soil water balance once and derive one :class:`Workability` per criterion.
-
-    Parameters
-    ----------
-    season : the weather season.
-    soil : the soil or its name.
-    criteria : ``{name: criterion}``, e.g. ``{"tillage": "0.85*FC", "ploughing": "1.10*FC"}``.
-    **balance_kw : passed to :func:`fleetsim.physics.soil.soil_water_balance` (``substeps_per_hour``, …).
-
-    Returns
-    -------
-    ``{name: Workability}`` in the order of ``criteria``.
-    """
-    soil = get_soil(soil)
-    thresholds = {name: threshold_mm(c, soil, field=f"workability.{name}") for name, c in criteria.items()}
-    balance = season_water_balance(season, soil, **balance_kw)
-    moisture = balance.moisture_start_of_hour_mm
-    return {name: Workability.from_moisture(moisture, value) for name, value in thresholds.items()}

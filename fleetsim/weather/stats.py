@@ -7,11 +7,15 @@ and for ploughing over the season and over spring.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pandas as pd
 
-from fleetsim.physics.soil import SoilParameters, get_soil, season_water_balance
+from fleetsim.physics.soil import SoilWaterBalance, soil_water_balance
+from fleetsim.physics.soil_parameters import SoilParameters
 from fleetsim.physics.workability import threshold_mm, workable_mask
+from fleetsim.refdata.soils import get_soil
 from fleetsim.weather.dataset import WeatherDataset, WeatherSeason
 
 #: Columns of :func:`dataset_statistics`, in order.
@@ -55,6 +59,23 @@ def longest_dry_spell_h(precipitation_mm: np.ndarray) -> int:
     starts = np.flatnonzero(edges == 1)
     ends = np.flatnonzero(edges == -1)
     return int(np.max(ends - starts))
+
+
+def season_water_balance(season: WeatherSeason, soil: SoilParameters, **kw: Any) -> SoilWaterBalance:
+    """:func:`fleetsim.physics.soil.soil_water_balance` of one weather season (monthly T_a and K_l spread over its hours).
+
+    Months without monthly data take the nearest month's value (``WeatherSeason.hourly_monthly``): the
+    study's tables cover March…October, so November and December use October's. ``kw`` as
+    :func:`~fleetsim.physics.soil.soil_water_balance` (``substeps_per_hour``, ``initial_moisture_mm``, …).
+    """
+    return soil_water_balance(
+        season.precipitation_mm,
+        season.hourly_monthly(season.air_temperature_c),
+        season.hourly_monthly(season.sunshine_factor),
+        season.heat_index,
+        soil,
+        **kw,
+    )
 
 
 def _season_row(

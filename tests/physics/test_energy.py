@@ -30,7 +30,7 @@ from fleetsim.physics.energy import (
     refuel_time_h,
     wheel_energy_from_battery_kwh,
 )
-from fleetsim.physics.fieldwork import load_physics_defaults
+from fleetsim.refdata.physics_defaults import load_physics_defaults
 
 HAND = dict(rel=1e-9)
 

@@ -9,32 +9,27 @@ from __future__ import annotations
 
 import inspect
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fleetsim.exceptions import DataError, PhysicsError
+from fleetsim.exceptions import PhysicsError
 from fleetsim.physics import fieldwork as fw
 from fleetsim.physics.fieldwork import (
-    LAGNELOV2020_TABLE_A2_IMPLEMENTS,
-    LAGNELOV_MODEL_IMPLEMENTS,
     ImplementSpec,
     asae_draft_n,
-    field_constants,
     field_operation,
     field_power_kw,
     implement_power_kw,
-    load_implements,
-    load_physics_defaults,
-    no_task_force_n,
-    no_task_power_kw,
     power_limited_width_m,
     soil_texture_factor,
     work_rate_ha_per_h,
 )
+from fleetsim.physics.forces import no_task_force_n, no_task_power_kw
+from fleetsim.refdata.implements import LAGNELOV2020_TABLE_A2_IMPLEMENTS, LAGNELOV_MODEL_IMPLEMENTS, load_implements
+from fleetsim.refdata.physics_defaults import field_constants, load_physics_defaults, soil_texture_factors
 
 HAND = dict(rel=1e-9)
 
@@ -52,42 +47,6 @@ def model_set() -> dict[str, ImplementSpec]:
 @pytest.fixture(scope="module")
 def table_a2() -> dict[str, ImplementSpec]:
     return load_implements(LAGNELOV2020_TABLE_A2_IMPLEMENTS)
-
-
-# ------------------------------------------------------------------------------------------------ forces
-
-
-def test_no_task_force_hand_calculation() -> None:
-    # F_N = 3200 × 9.81 = 31 392 N
-    # rolling 0.1 F_N = 3139.2 N
-    # motion F_N (1/55 + 0.04 + 0.5·0.2/√55) = 31 392 × (0.0181818 + 0.04 + 0.0134840) = 2249.7 N
-    # gradient F_N sin 1° = 31 392 × 0.0174524 = 547.87 N
-    # drag ½ · 1.225 · (5/3.6)² · 0.9 · 2 = 2.127 N            → F_nt = 5938.9 N
-    f_n = 3200 * 9.81
-    expected = (f_n * 0.1 + f_n * (1 / 55 + 0.04 + 0.5 * 0.2 / math.sqrt(55))
-                + f_n * math.sin(math.radians(1)) + 0.5 * 1.225 * (5 / 3.6) ** 2 * 0.9 * 2)
-    assert no_task_force_n(3200, 5) == pytest.approx(expected, **HAND)
-    assert no_task_force_n(3200, 5) == pytest.approx(5938.9, abs=0.05)
-    # P_nt = 5938.9 N × 1.3889 m/s = 8.2485 kW
-    assert no_task_power_kw(3200, 5) == pytest.approx(expected * 5 / 3.6 / 1000, **HAND)
-
-
-def test_motion_resistance_uses_half_slip_not_the_printed_typo() -> None:
-    # SPEC §16: 0.5 s (ASAE) rather than Eq. 12's 0.05 s; the two differ by F_N × 0.45 × 0.2/√55 = 381 N.
-    f_n = 3200 * 9.81
-    with_typo = f_n * (1 / 55 + 0.04 + 0.05 * 0.2 / math.sqrt(55))
-    assert fw.motion_resistance_ratio(55, 0.2) * f_n - with_typo == pytest.approx(
-        f_n * 0.45 * 0.2 / math.sqrt(55), **HAND)
-
-
-def test_no_task_force_is_vectorised() -> None:
-    masses = np.array([1600.0, 3200.0, 6400.0])
-    forces = no_task_force_n(masses, 5.0)
-    assert isinstance(forces, np.ndarray) and forces.shape == (3,)
-    assert forces[1] == pytest.approx(no_task_force_n(3200.0, 5.0), **HAND)
-    # Everything but drag is proportional to mass.
-    drag = fw.drag_force_n(5.0, drag_coefficient=0.9, frontal_area_m2=2.0, air_density_kg_m3=1.225)
-    assert (forces[2] - drag) == pytest.approx(4 * (forces[0] - drag), **HAND)
 
 
 def test_asae_draft_equation_11() -> None:
@@ -277,86 +236,18 @@ def test_vehicle_that_cannot_move_itself(model_set: dict[str, ImplementSpec]) ->
         field_operation(model_set["harrow"], vehicle_power_kw=8.0, mass_kg=3200)
 
 
-# ------------------------------------------------------------------------------------------------ loader
-
-
-def test_shipped_sets_name_the_seven_operations(model_set: dict[str, ImplementSpec],
-                                                 table_a2: dict[str, ImplementSpec]) -> None:
-    operations = {"cultivate", "harrow", "fertilise", "sow", "roll", "plough", "spray"}
-    assert set(model_set) == operations and set(table_a2) == operations
-    assert model_set["cultivate"].b == 28 and table_a2["cultivate"].b == 28  # SPEC §16, not the printed 2.8
-    assert {k: v.draft_range_pct for k, v in table_a2.items()} == {
-        "cultivate": 30, "harrow": 30, "roll": 50, "sow": 25, "plough": 40, "fertilise": None, "spray": None}
-    assert {k: v.max_width_m for k, v in model_set.items()} == {
-        "cultivate": 5.67, "harrow": 10, "fertilise": 24, "sow": 6, "roll": 12.3, "plough": 6, "spray": 24}
-
-
-HEADER = ("operation,name,model,a,b,c,depth_cm,uses_soil_factor,power_kw_per_m,width_m,max_width_m,"
-          "tool_spacing_m,draft_range_pct\n")
-GOOD = "harrow,harrow,empirical,,,,,false,9,,10,,30\n"
-
-
-def write(tmp_path: Path, body: str, header: str = HEADER) -> Path:
-    path = tmp_path / "set.csv"
-    path.write_text(header + body, encoding="utf-8")
-    return path
-
-
-@pytest.mark.parametrize(
-    "row, location, value, problem",
-    [
-        ("roll,roller,asae_per_acre,600,0,0,1,false,,,12.3,,50\n", "line 3, column 'model'", "asae_per_acre",
-         "unknown model"),
-        ("roll,roller,asae_per_m,600,,0,1,false,,,12.3,,50\n", "line 3, column 'b'", "''", "missing parameter"),
-        ("roll,roller,asae_per_m,600,0,0,1,false,,,-12.3,,50\n", "line 3, column 'max_width_m'", "-12.3",
-         "negative"),
-        ("roll,roller,asae_per_m,six hundred,0,0,1,false,,,12.3,,50\n", "line 3, column 'a'", "six hundred",
-         "not a number"),
-        ("harrow,harrow,empirical,,,,,false,9,,10,,30\n", "line 3, column 'operation'", "harrow",
-         "duplicate operation (first on line 2)"),
-        ("roll,roller,asae_per_m,600,0,0,1,false,2.5,,12.3,,50\n", "line 3, column 'power_kw_per_m'", "2.5",
-         "not used by model"),
-        ("roll,roller,asae_per_m,600,0,0,1,false,,13,12.3,,50\n", "line 3, column 'width_m'", "13",
-         "above max_width_m"),
-        ("roll,roller,asae_per_m,600,0,0,1,maybe,,,12.3,,50\n", "line 3, column 'uses_soil_factor'", "maybe",
-         "true or false"),
-        ("spray,sprayer,empirical,,,,,false,,,24,,\n", "line 3, column 'power_kw_per_m'", "''",
-         "missing parameter for model 'empirical'"),
-    ],
-)
-def test_loader_errors_name_file_line_column_value(tmp_path: Path, row: str, location: str, value: str,
-                                                   problem: str) -> None:
-    path = write(tmp_path, GOOD + row)
-    with pytest.raises(DataError) as err:
-        load_implements(path)
-    message = str(err.value)
-    assert str(path) in message and location in message and problem in message
-    assert f"value {value}" in message or f"value '{value}'" in message
-
-
-def test_loader_rejects_missing_and_unknown_columns(tmp_path: Path) -> None:
-    with pytest.raises(DataError, match=r"line 1 \(header\).*draft_range_pct.*missing column"):
-        load_implements(write(tmp_path, GOOD, header=HEADER.replace(",draft_range_pct", "")))
-    with pytest.raises(DataError, match=r"line 1 \(header\).*colour.*unknown column"):
-        load_implements(write(tmp_path, GOOD.rstrip() + ",red\n", header=HEADER.rstrip() + ",colour\n"))
-
-
-def test_loader_reads_defaults_of_optional_cells(tmp_path: Path) -> None:
-    specs = load_implements(write(tmp_path, "sow,drill,asae_per_row,300,0,0,1,false,,3,3,,25\n"))
-    assert specs["sow"].tool_spacing_m == 0.2 and specs["sow"].draft_range_pct == 25
-
-
 # ------------------------------------------------------------------------------------------------ defaults
 
 
 def test_soil_texture_factors() -> None:
-    assert soil_texture_factor("clay_loam") == 1.0
-    assert soil_texture_factor("Clay loam") == 1.0
-    assert soil_texture_factor("Clay-Loam") == 1.0
-    assert soil_texture_factor("loam") == 0.85
-    assert soil_texture_factor("sandy loam") == 0.65
+    factors = soil_texture_factors()
+    assert soil_texture_factor("clay_loam", factors) == 1.0
+    assert soil_texture_factor("Clay loam", factors) == 1.0
+    assert soil_texture_factor("Clay-Loam", factors) == 1.0
+    assert soil_texture_factor("loam", factors) == 0.85
+    assert soil_texture_factor("sandy loam", factors) == 0.65
     with pytest.raises(KeyError, match="clay_loam"):
-        soil_texture_factor("peat")
+        soil_texture_factor("peat", factors)
 
 
 def test_keyword_defaults_mirror_physics_defaults_yaml() -> None:
@@ -371,10 +262,3 @@ def test_keyword_defaults_mirror_physics_defaults_yaml() -> None:
         assert nt_signature[keyword].default == constants[keyword], keyword
     assert fw.DEFAULT_TOOL_SPACING_M == defaults["tool_spacing_m"]
     assert signature["draft_correction"].default == defaults["draft_correction"]
-
-
-def test_physics_defaults_reject_non_numbers(tmp_path: Path) -> None:
-    path = tmp_path / "defaults.yaml"
-    path.write_text("mass_kg: heavy\n", encoding="utf-8")
-    with pytest.raises(DataError, match="mass_kg.*heavy"):
-        load_physics_defaults(path)

@@ -16,16 +16,15 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fleetsim.physics.fieldwork import load_physics_defaults
 from fleetsim.physics.road import (
     RoadTrip,
     average_road_speed_kmh,
-    road_constants,
     road_trip,
     speed_profile,
     trip_time_h,
     trip_wheel_energy_kwh,
 )
+from fleetsim.refdata.physics_defaults import load_physics_defaults, road_constants
 
 HAND = dict(rel=1e-9)
 RAMPS_KM = 35 / 60  # both ramps: 2 × ½ × 35 km/h × 1/60 h = 0.58333 km

@@ -16,24 +16,23 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import fleetsim.physics.soil as soil_module
-from fleetsim.exceptions import ConfigError, DataError, PhysicsError, WaterBalanceError
-from fleetsim.physics.soil import (
+from fleetsim.exceptions import ConfigError, PhysicsError, WaterBalanceError
+from fleetsim.physics.soil import soil_water_balance
+from fleetsim.physics.soil_fluxes import (
     RUNOFF_RETENTION_LIMIT_MM,
-    SoilParameters,
     crop_stage_factor,
     drainage_mm_per_h,
     evapotranspiration_mm_per_h,
-    get_soil,
-    load_soils,
     moisture_factor,
     runoff_mm_per_h,
-    season_water_balance,
-    soil_water_balance,
     thornthwaite_exponent,
     thornthwaite_potential_et_mm_per_month,
     wetness_factor,
 )
+from fleetsim.physics.soil_parameters import SoilParameters
+from fleetsim.refdata.soils import get_soil
 from fleetsim.weather.dataset import WeatherSeason
+from fleetsim.weather.stats import season_water_balance
 
 SOIL_NAMES = ("clay_loam", "loam", "sandy_loam")
 
@@ -43,7 +42,7 @@ def clay_loam() -> SoilParameters:
     return get_soil("clay_loam")
 
 
-# ----------------------------------------------------------------------------------------- soil table
+# ----------------------------------------------------------------------------------------- soil constants
 @pytest.mark.parametrize(
     ("name", "fc_mm", "sat_mm", "pwp_mm", "plastic_mm"),
     [
@@ -72,60 +71,6 @@ def test_drainage_exponent_clay_loam(clay_loam: SoilParameters) -> None:
     # b = ln(21.3/0.5) / ln(46/27.2) = ln(42.6) / ln(1.691176) = 3.751854 / 0.525424 = 7.1406 (SPEC: 7.14)
     assert clay_loam.drainage_exponent == pytest.approx(7.1406, abs=5e-5)
     assert round(clay_loam.drainage_exponent, 2) == 7.14
-
-
-def test_get_soil_accepts_spellings_and_passes_parameters_through(clay_loam: SoilParameters) -> None:
-    assert get_soil("Clay loam") == clay_loam
-    assert get_soil("clay-loam") == clay_loam
-    assert get_soil(clay_loam) is clay_loam
-
-
-def test_get_soil_unknown_names_field_and_allowed() -> None:
-    with pytest.raises(ConfigError) as info:
-        get_soil("peat", file="farms/uppsala_200ha.yaml")
-    assert info.value.file == "farms/uppsala_200ha.yaml"
-    assert info.value.field == "soil"
-    assert info.value.value == "peat"
-    for name in SOIL_NAMES:
-        assert name in str(info.value)
-
-
-def test_load_soils_default_depth_when_column_absent(tmp_path) -> None:
-    path = tmp_path / "soils.csv"
-    path.write_text(
-        "name,bulk_density_g_cm3,field_capacity_pct,saturation_pct,wilting_point_pct,plastic_limit_pct,"
-        "k_fc_mm_per_d,k_sat_mm_per_d\nclay loam,1.1,27.2,46,17,28.3,0.5,21.3\n"
-    )
-    soils = load_soils(path)
-    assert list(soils) == ["clay_loam"]
-    assert soils["clay_loam"].depth_mm == 300.0
-    assert soils["clay_loam"] == get_soil("clay_loam")
-
-
-@pytest.mark.parametrize(
-    ("row", "location"),
-    [
-        ("clay,1.1,27.2,46,17,28.3,abc,21.3,300", "column k_fc_mm_per_d"),
-        ("clay,1.1,50,46,17,28.3,0.5,21.3,300", "column field_capacity_pct"),  # FC above SAT
-        ("clay,1.1,27.2,46,17,28.3,0.5,0.4,300", "column k_sat_mm_per_d"),  # K_SAT below K_FC
-        ("clay,-1.1,27.2,46,17,28.3,0.5,21.3,300", "column bulk_density_g_cm3"),
-    ],
-)
-def test_load_soils_bad_row_names_row_and_column(tmp_path, row: str, location: str) -> None:
-    path = tmp_path / "soils.csv"
-    header = ",".join(soil_module.SOIL_COLUMNS)
-    path.write_text(f"{header}\n{row}\n")
-    with pytest.raises(DataError) as info:
-        load_soils(path)
-    assert "row 2 (clay)" in info.value.location
-    assert location in info.value.location
-
-
-def test_load_soils_missing_column(tmp_path) -> None:
-    path = tmp_path / "soils.csv"
-    path.write_text("name,bulk_density_g_cm3\nclay,1.1\n")
-    with pytest.raises(DataError, match="missing column"):
-        load_soils(path)
 
 
 # ----------------------------------------------------------------------------------------- runoff
@@ -410,7 +355,7 @@ def test_season_water_balance_spreads_monthly_tables() -> None:
     rng = np.random.default_rng(3)
     p = np.where(rng.random(6380) < 0.08, 0.4, 0.0)
     season = WeatherSeason("2001", 2001, "03-16", p, temp, sun, heat_index=27.0)
-    r = season_water_balance(season, "clay loam", substeps_per_hour=20)
+    r = season_water_balance(season, get_soil("clay loam"), substeps_per_hour=20)
     months = season.month_of_hour()
     t_h = np.where(months > 10, 6.0, temp[months - 1])
     k_h = np.where(months > 10, 0.31, sun[months - 1])

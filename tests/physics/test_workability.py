@@ -10,15 +10,11 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from fleetsim.exceptions import ConfigError
-from fleetsim.physics.soil import get_soil, season_water_balance
-from fleetsim.physics.workability import (
-    Workability,
-    next_workable_hour,
-    season_workability,
-    threshold_mm,
-    workable_mask,
-)
-from fleetsim.weather.dataset import WeatherSeason
+from fleetsim.physics.workability import Workability, next_workable_hour, threshold_mm, workable_mask
+from fleetsim.refdata.soils import get_soil
+
+CLAY_LOAM = get_soil("clay_loam")
+SANDY_LOAM = get_soil("sandy_loam")
 
 
 # ----------------------------------------------------------------------------------------- thresholds
@@ -40,13 +36,13 @@ from fleetsim.weather.dataset import WeatherSeason
     ],
 )
 def test_threshold_parsing_clay_loam(criterion, want_mm: float) -> None:
-    assert threshold_mm(criterion, "clay_loam") == pytest.approx(want_mm, rel=1e-12)
+    assert threshold_mm(criterion, CLAY_LOAM) == pytest.approx(want_mm, rel=1e-12)
 
 
 def test_threshold_depends_on_the_soil() -> None:
     # sandy loam FC 25.5 × 3.6 = 91.8 mm → 0.85 × 91.8 = 78.03 mm; plastic limit 30.5 × 3.6 = 109.8 mm
-    assert threshold_mm("0.85*FC", "sandy_loam") == pytest.approx(78.03, rel=1e-12)
-    assert threshold_mm("plastic_limit", "sandy_loam") == pytest.approx(109.8, rel=1e-12)
+    assert threshold_mm("0.85*FC", SANDY_LOAM) == pytest.approx(78.03, rel=1e-12)
+    assert threshold_mm("plastic_limit", SANDY_LOAM) == pytest.approx(109.8, rel=1e-12)
 
 
 @pytest.mark.parametrize(
@@ -54,7 +50,7 @@ def test_threshold_depends_on_the_soil() -> None:
 )
 def test_threshold_parsing_errors(criterion) -> None:
     with pytest.raises(ConfigError) as info:
-        threshold_mm(criterion, "clay_loam", file="farms/x.yaml", field="operations.ploughing.threshold")
+        threshold_mm(criterion, CLAY_LOAM, file="farms/x.yaml", field="operations.ploughing.threshold")
     assert info.value.field == "operations.ploughing.threshold"
     assert "farms/x.yaml" in str(info.value)
     assert "FC" in info.value.allowed and "plastic_limit" in info.value.allowed
@@ -136,44 +132,3 @@ def test_from_moisture(hand_made: Workability) -> None:
     w = Workability.from_moisture(moisture, 76.3)
     np.testing.assert_array_equal(w.mask, hand_made.mask)
     np.testing.assert_array_equal(w.next_hour, hand_made.next_hour)
-
-
-# ----------------------------------------------------------------------------------------- a season
-def _dry_spring_season() -> WeatherSeason:
-    temp = np.full(12, np.nan)
-    sun = np.full(12, np.nan)
-    temp[2:10] = [2.0, 6.0, 11.0, 15.0, 17.0, 15.0, 11.0, 6.0]
-    sun[2:10] = [0.45, 0.6, 0.77, 0.73, 0.75, 0.62, 0.47, 0.31]
-    p = np.zeros(2000)
-    p[300:306] = 2.0  # one rainy spell on day 13
-    p[1000] = 8.0
-    return WeatherSeason("2001", 2001, "03-16", p, temp, sun, heat_index=27.0)
-
-
-def test_season_workability_runs_one_balance_for_all_criteria() -> None:
-    season = _dry_spring_season()
-    criteria = {"tillage": "0.85*FC", "ploughing": "1.10*FC", "mueller": 69.3}
-    got = season_workability(season, "clay_loam", criteria, substeps_per_hour=20)
-    assert list(got) == ["tillage", "ploughing", "mueller"]
-    balance = season_water_balance(season, "clay_loam", substeps_per_hour=20)
-    start = balance.moisture_start_of_hour_mm
-    for name, criterion in criteria.items():
-        w = got[name]
-        assert w.threshold_mm == threshold_mm(criterion, "clay_loam")
-        np.testing.assert_array_equal(w.mask, start <= w.threshold_mm)
-        assert w.n_hours == season.n_hours
-    # the thresholds nest: what is workable for tillage (76.3 mm) is workable for ploughing (98.7 mm)
-    assert not (got["tillage"].mask & ~got["ploughing"].mask).any()
-    fractions = [got[name].workable_fraction() for name in ("ploughing", "tillage", "mueller")]
-    assert fractions == sorted(fractions, reverse=True)
-    # hour 0 starts at FC (89.76 mm): workable for ploughing, not for tillage
-    assert got["ploughing"].workable_at(0.0) and not got["tillage"].workable_at(0.0)
-    t_first = got["tillage"].next_workable_time_h(0.0)
-    assert 0 < t_first < season.n_hours and got["tillage"].workable_at(t_first)
-    assert not got["tillage"].mask[: int(t_first)].any()
-
-
-def test_season_workability_bad_criterion_names_its_field() -> None:
-    with pytest.raises(ConfigError) as info:
-        season_workability(_dry_spring_season(), get_soil("clay_loam"), {"harrowing": "dry"})
-    assert info.value.field == "workability.harrowing"

@@ -7,8 +7,8 @@ import pytest
 
 from fleetsim.config.load import validate
 from fleetsim.config.schema import FarmSpec, SystemSpec
+from fleetsim.inputs.soil import SeasonSoil
 from fleetsim.physics.workability import Workability, next_workable_hour
-from fleetsim.sim.prepare import SeasonSoil
 from fleetsim.weather.dataset import WeatherSeason
 
 N_HOURS = 24 * 200

@@ -14,8 +14,9 @@ import pytest
 
 from fleetsim.config.model import PROFILES, ModelOptions, apply_model, authors_constants
 from fleetsim.paths import DATA_DIR
-from fleetsim.physics.fieldwork import field_operation, load_implements
+from fleetsim.physics.fieldwork import field_operation
 from fleetsim.physics.road import authors_road_speed_kmh, constant_speed_trip, road_trip
+from fleetsim.refdata.implements import load_implements
 from fleetsim.sim.scenario import run_scenario_year, task_definitions
 
 from .conftest import CC, DIESEL, soil_from_mask, state_log, system, tiny_farm, with_

@@ -12,9 +12,10 @@ import math
 import numpy as np
 import pytest
 
-from fleetsim.physics.fieldwork import field_operation, load_implements
+from fleetsim.physics.fieldwork import field_operation
 from fleetsim.physics.road import road_trip
 from fleetsim.paths import DATA_DIR
+from fleetsim.refdata.implements import load_implements
 from fleetsim.sim.scenario import run_scenario_year
 
 from .conftest import CC, DIESEL, soil_from_mask, state_log, system, tiny_farm, with_

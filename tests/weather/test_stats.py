@@ -7,9 +7,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fleetsim.physics.soil import get_soil, season_water_balance
+from fleetsim.refdata.soils import get_soil
 from fleetsim.weather.dataset import WeatherDataset, WeatherSeason
-from fleetsim.weather.stats import COLUMNS, dataset_statistics, longest_dry_spell_h, wet_hour_fraction
+from fleetsim.weather.stats import (
+    COLUMNS,
+    dataset_statistics,
+    longest_dry_spell_h,
+    season_water_balance,
+    wet_hour_fraction,
+)
 
 TEMP_C = [-2.5, -6.0, -3.0, 5.0, 13.9, 15.6, 20.2, 18.0, 13.1, 7.4, 3.3, -0.2]
 

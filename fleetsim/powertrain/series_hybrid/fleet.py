@@ -34,7 +34,8 @@ from scipy.signal import lfilter
 
 from fleetsim.config.schema import FarmSpec, PeriodSpec, SeriesHybridSpec, SlotSpec, VehicleSpec
 from fleetsim.exceptions import ConfigError, PhysicsError
-from fleetsim.physics.fieldwork import drag_force_n, force_power_kw
+from fleetsim.inputs.fieldwork import farm_implements, field_operations
+from fleetsim.physics.forces import drag_force_n, force_power_kw
 from fleetsim.powertrain.base import Draw, Store
 from fleetsim.powertrain.series_hybrid.dp import DPResult, solve_dp
 from fleetsim.powertrain.series_hybrid.model import (
@@ -85,15 +86,13 @@ class OperationLoad:
 def reference_farm() -> FarmSpec:
     """A one-field farm with every :class:`FarmSpec` default and one slot per operation of the default
     implement set: its field operations are those of any farm that keeps the defaults (the study farm does)."""
-    from fleetsim.sim.prepare import _implements, implements_path
-
     probe = FarmSpec(
         name="series-hybrid reference",
         fields=({"n": 1, "crop": "crop", "area_ha": 1.0, "distance_km": 1.0},),
         periods=(PeriodSpec(name="season", opens="first_workable"),),
         slots=(SlotSpec(period="season", operations={"crop": "harrow"}),),
     )
-    ops = sorted(_implements(str(implements_path(probe))))
+    ops = sorted(farm_implements(probe))
     return probe.model_copy(
         update={"slots": tuple(SlotSpec(period="season", operations={"crop": op}) for op in ops)}
     )
@@ -119,12 +118,10 @@ def operation_loads(
 ) -> dict[str | None, OperationLoad]:
     """The load of every field operation of ``farm`` for ``vehicle`` (SPEC §5), and of road transport (key None).
 
-    P_field and the implement power come from :func:`fleetsim.sim.prepare.field_operations`; the spread is the
+    P_field and the implement power come from :func:`fleetsim.inputs.fieldwork.field_operations`; the spread is the
     implement's ``draft_range_pct``.
     """
-    from fleetsim.sim.prepare import _implements, field_operations, implements_path
-
-    implements = _implements(str(implements_path(farm)))
+    implements = farm_implements(farm)
     speed = farm.field_constants.field_speed_kmh
     loads: dict[str | None, OperationLoad] = {}
     for name, op in field_operations(farm, vehicle, draft_factors).items():

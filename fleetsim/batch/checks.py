@@ -1,0 +1,44 @@
+"""Pre-checks of a fleet experiment before anything runs or is written (SPEC §5, §13).
+
+Every sweep point must have implements that fit its vehicles (:func:`fleetsim.inputs.checks.check_field_operations`)
+and a store that allows at least one field run of every task (:func:`fleetsim.sim.scenario.unreachable_task`):
+both fail in every season, so a batch rejects them at planning with a ConfigError naming the field.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from fleetsim.config.experiment import Experiment, SweepPoint
+from fleetsim.exceptions import ConfigError
+from fleetsim.inputs.checks import check_field_operations
+from fleetsim.sim.scenario import unreachable_task
+
+
+def check_experiment(exp: Experiment, points: Sequence[SweepPoint]) -> None:
+    """Reject an experiment whose sweep points cannot run (:class:`ConfigError` naming the system's field).
+
+    Parameters
+    ----------
+    exp : the loaded experiment (:func:`fleetsim.config.experiment.load_experiment`).
+    points : its sweep points (:func:`fleetsim.config.experiment.expand_points`).
+    """
+    check_field_operations(exp, points)
+    check_stores(exp, points)
+
+
+def check_stores(exp: Experiment, points: Sequence[SweepPoint]) -> None:
+    """A store too small for one field run fails in every season: reject the point now (L2020 Eq. 14)."""
+    checked: set[tuple[str, str, str]] = set()
+    for p in points:
+        key = (p.farm.model_dump_json(), p.system.vehicles.model_dump_json(), p.model.model_dump_json())
+        if key in checked:
+            continue
+        checked.add(key)
+        problem = unreachable_task(p.farm, p.system, p.model)
+        if problem is not None:
+            v = p.system.vehicles
+            store, value = (("battery.rated_kwh", v.battery.rated_kwh) if v.battery is not None
+                            else ("diesel.tank_l", v.diesel.tank_l if v.diesel is not None else None))
+            where = "" if not p.values else " at the sweep point " + ", ".join(f"{k} = {val}" for k, val in p.values)
+            raise ConfigError(exp.path, f"systems[{p.system.name}].vehicles.{store}", value, problem + where)

@@ -1,0 +1,35 @@
+"""Seeded stochastic series used to build representative load traces (SPEC §12.5)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.signal import lfilter
+
+
+def ar1_standardised(
+    rng: np.random.Generator, n: int, correlation_time_s: float, dt_s: float
+) -> NDArray[np.float64]:
+    """A first-order autoregressive series rescaled to zero sample mean and unit sample standard deviation [-].
+
+    .. math:: z_t = \\phi z_{t-1} + \\sqrt{1 - \\phi^2}\\,\\varepsilon_t, \\qquad \\phi = e^{-\\Delta t / \\tau}
+
+    with ε_t standard normal and z_0 = ε_0 (a stationary start); the series is then shifted by its sample mean
+    and divided by its sample standard deviation (unless that is 0).
+
+    Parameters
+    ----------
+    rng : the generator that draws the n innovations ε_t
+    n : number of steps [-]
+    correlation_time_s : τ [s]
+    dt_s : step Δt [s]
+    """
+    phi = math.exp(-dt_s / correlation_time_s)
+    noise = rng.standard_normal(n)
+    noise[0] /= math.sqrt(1.0 - phi * phi)  # stationary start
+    z = lfilter([math.sqrt(1.0 - phi * phi)], [1.0, -phi], noise)
+    z -= z.mean()
+    sd = z.std()
+    return z / sd if sd > 0.0 else z
