@@ -242,6 +242,7 @@ class FieldOperation:
     work_rate_ha_per_h: float
 
 
+# Long only by its docstring and keyword list (every constant of SPEC §5 with its unit); the code is 30 lines.
 def field_operation(
     spec: ImplementSpec,
     *,

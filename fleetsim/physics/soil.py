@@ -97,6 +97,7 @@ class SoilWaterBalance:
 CLOSURE_RELATIVE_TOLERANCE = 1e-9
 
 
+# Long only by its docstring (the recursion and every argument with its unit); the code is 30 lines.
 def soil_water_balance(
     precipitation_mm: np.ndarray,
     air_temperature_c: np.ndarray,
