@@ -12,10 +12,10 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from fleetsim.cli.progress import Say, progress_lines
-from fleetsim.exceptions import ConfigError, FleetsimError
+from fleetsim.exceptions import ConfigError
 
 if TYPE_CHECKING:  # the commands import the weather layer (numpy, pandas) only when they run
-    from fleetsim.weather.dataset import WeatherDataset
+    from fleetsim.weather import WeatherDataset
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -165,7 +165,7 @@ def _imported_check(args: argparse.Namespace) -> Callable[[WeatherDataset], None
     """An import's plausibility check (an error unless ``--accept-implausible``) and its warnings."""
 
     def check(dataset: WeatherDataset) -> None:
-        from fleetsim.weather.dataset import implausible_seasons, short_seasons
+        from fleetsim.weather import implausible_seasons, short_seasons
 
         bad = implausible_seasons(dataset.seasons)
         if bad and not args.accept_implausible:
@@ -194,7 +194,7 @@ def _import_smhi(args: argparse.Namespace) -> int:
     say = progress_lines(args.quiet)
     files = [*args.precipitation, *args.temperature, *args.sunshine]
     say(f"reading {len(files)} SMHI file(s) ({', '.join(p.name for p in files[:3])}{', …' if len(files) > 3 else ''}) …")
-    from fleetsim.weather.smhi import import_smhi
+    from fleetsim.weather import import_smhi
 
     name = args.name or args.out.name
 
@@ -224,7 +224,7 @@ def _import_smhi(args: argparse.Namespace) -> int:
 def _import_table(args: argparse.Namespace) -> int:
     say = progress_lines(args.quiet)
     say(f"reading {args.precipitation.name}, {args.temperature.name}, {args.sunshine.name} …")
-    from fleetsim.weather.tables import import_table
+    from fleetsim.weather import import_table
 
     name = args.name or args.out.name
 
@@ -247,11 +247,8 @@ def _import_table(args: argparse.Namespace) -> int:
 
 def _synth(args: argparse.Namespace) -> int:
     from fleetsim.paths import WEATHER_DIR
+    from fleetsim.weather import generate, load_parameters
 
-    try:
-        from fleetsim.weather.generator import generate, load_parameters
-    except ImportError as exc:  # the generator is a separate module; say so instead of a traceback
-        raise FleetsimError(f"the weather generator is not available: {exc}") from exc
     if args.seasons < 1:
         raise ConfigError("command line", "--seasons", args.seasons, "must be at least 1")
     params_path = args.params or WEATHER_DIR / "uppsala" / "generator.yaml"
@@ -262,7 +259,7 @@ def _synth(args: argparse.Namespace) -> int:
     say(f"generating {args.seasons} season(s) with seed {args.seed} …")
 
     def make() -> WeatherDataset:
-        from fleetsim.weather.dataset import WeatherDataset
+        from fleetsim.weather import WeatherDataset
 
         dataset = generate(load_parameters(params_path), args.seasons, args.seed)
         if dataset.name != name:
@@ -277,8 +274,7 @@ def _synth(args: argparse.Namespace) -> int:
 def _stats(args: argparse.Namespace) -> int:
     import pandas as pd
 
-    from fleetsim.weather.dataset import WeatherDataset
-    from fleetsim.weather.stats import dataset_statistics
+    from fleetsim.weather import WeatherDataset, dataset_statistics
 
     dataset = WeatherDataset.load(args.dataset)
     table = dataset_statistics(dataset, soil=args.soil)

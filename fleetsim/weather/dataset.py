@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import datetime as dt
 import hashlib
-import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -29,11 +28,19 @@ import pandas as pd
 import yaml
 
 from fleetsim.exceptions import WeatherDataError
-
-#: Accepted ranges (SPEC §4.1).
-PRECIPITATION_RANGE_MM_PER_H = (0.0, 100.0)
-TEMPERATURE_RANGE_C = (-50.0, 50.0)
-SUNSHINE_FACTOR_RANGE = (0.0, 1.5)
+from fleetsim.weather.checks import (
+    check_heat_index,
+    check_monthly,
+    check_monthly_rows,
+    check_precipitation,
+)
+from fleetsim.weather.files import (
+    FILES_KEY,
+    check_files,
+    file_sha256,
+    read_metadata,
+    read_table,
+)
 
 #: Calendar year used to lay dates on a synthetic season (no year of its own). 2001 is not a leap year.
 NOMINAL_YEAR = 2001
@@ -268,56 +275,17 @@ class WeatherDataset:
         for fname in ("seasons.parquet", "precipitation.parquet", "monthly.parquet", "metadata.yaml"):
             if not (directory / fname).is_file():
                 raise WeatherDataError(directory / fname, "file", fname, "missing from the weather dataset")
-        meta = _read_metadata(directory / "metadata.yaml")
-        _check_files(directory, meta)
-        seasons = _read_table(directory / "seasons.parquet", ("season", "year", "season_start", "heat_index", "n_hours"))
-        precip = _read_table(directory / "precipitation.parquet", ("season", "hour", "precipitation_mm"))
-        monthly = _read_table(directory / "monthly.parquet", ("season", "month", "air_temperature_c", "sunshine_factor"))
-        _check_monthly_rows(monthly, directory / "monthly.parquet")
+        meta = read_metadata(directory / "metadata.yaml")
+        check_files(directory, meta)
+        seasons = read_table(directory / "seasons.parquet", ("season", "year", "season_start", "heat_index", "n_hours"))
+        precip = read_table(directory / "precipitation.parquet", ("season", "hour", "precipitation_mm"))
+        monthly = read_table(directory / "monthly.parquet", ("season", "month", "air_temperature_c", "sunshine_factor"))
+        check_monthly_rows(monthly, directory / "monthly.parquet")
         precip["season"] = precip["season"].astype(str)
         monthly["season"] = monthly["season"].astype(str)
         by_season = dict(tuple(precip.groupby("season", sort=False)))
         monthly_by = dict(tuple(monthly.groupby("season", sort=False)))
-        out = []
-        pfile = directory / "precipitation.parquet"
-        mfile = directory / "monthly.parquet"
-        for row in seasons.itertuples(index=False):
-            label = str(row.season)
-            if label not in by_season:
-                raise WeatherDataError(pfile, f"season {label}", None, "no precipitation rows")
-            p = by_season[label].sort_values("hour")
-            hours = p["hour"].to_numpy()
-            values = p["precipitation_mm"].to_numpy(dtype=float)
-            expected = np.arange(int(row.n_hours))
-            if hours.size != expected.size or not np.array_equal(hours, expected):
-                missing = np.setdiff1d(expected, hours)
-                where = int(missing[0]) if missing.size else int(hours[np.argmax(np.diff(hours, prepend=-1) != 1)])
-                raise WeatherDataError(pfile, f"season {label}, hour {where}", None, "gap in the hourly series")
-            check_precipitation(values, pfile, label)
-            temp = np.full(12, np.nan)
-            sun = np.full(12, np.nan)
-            if label in monthly_by:
-                mdf = monthly_by[label]
-                temp[mdf["month"].to_numpy() - 1] = mdf["air_temperature_c"].to_numpy(dtype=float)
-                sun[mdf["month"].to_numpy() - 1] = mdf["sunshine_factor"].to_numpy(dtype=float)
-            check_monthly(temp, sun, mfile, label)
-            heat = float(row.heat_index)
-            if not (math.isfinite(heat) and HEAT_INDEX_RANGE[0] <= heat <= HEAT_INDEX_RANGE[1]):
-                raise WeatherDataError(directory / "seasons.parquet", f"season {label}, column heat_index", heat,
-                                       f"the Thornthwaite heat index must be a number in {HEAT_INDEX_RANGE[0]}…"
-                                       f"{HEAT_INDEX_RANGE[1]}")
-            year = None if pd.isna(row.year) else int(row.year)
-            out.append(
-                WeatherSeason(
-                    label=label,
-                    year=year,
-                    season_start=str(row.season_start),
-                    precipitation_mm=values,
-                    air_temperature_c=temp,
-                    sunshine_factor=sun,
-                    heat_index=heat,
-                )
-            )
+        out = [_stored_season(row, by_season, monthly_by, directory) for row in seasons.itertuples(index=False)]
         name = str(meta.get("name", directory.name))
         meta.pop(FILES_KEY, None)  # a record of the files, not of the weather: save() writes it anew
         return cls(name=name, seasons=tuple(out), metadata=meta)
@@ -334,156 +302,37 @@ class WeatherDataset:
         return h.hexdigest()
 
 
-#: metadata.yaml's record of the dataset's own files: {file name: sha256}, written by save() and checked by load().
-FILES_KEY = "dataset_files"
-#: Accepted Thornthwaite heat index (12 months at 50 °C give ≈ 330).
-HEAT_INDEX_RANGE = (0.0, 400.0)
-
-
-def file_sha256(path: Path) -> str:
-    """SHA-256 of a file's bytes (hex), read in 1-MB blocks."""
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
-
-def input_file_record(path: Path, role: str) -> dict[str, str]:
-    """A reader's record of one input file for ``provenance``: its role, name and SHA-256 (no path, no time)."""
-    return {"role": role, "name": path.name, "sha256": file_sha256(path)}
-
-
-def _read_metadata(path: Path) -> dict[str, Any]:
-    try:
-        meta = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (yaml.YAMLError, UnicodeDecodeError) as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f"line {mark.line + 1}" if mark is not None else "(file)"
-        raise WeatherDataError(path, where, None, f"not valid YAML ({getattr(exc, 'problem', exc)})") from None
-    if meta is None:
-        return {}
-    if not isinstance(meta, dict):
-        raise WeatherDataError(path, "(top level)", type(meta).__name__, "metadata.yaml must hold a mapping of keys")
-    return meta
-
-
-def _check_files(directory: Path, meta: dict[str, Any]) -> None:
-    """The dataset's files against the hashes save() recorded (a dataset written before they were recorded, or by
-    hand, has none: not checked)."""
-    recorded = meta.get(FILES_KEY)
-    if not isinstance(recorded, dict):
-        return
-    for fname, digest in recorded.items():
-        path = directory / str(fname)
-        actual = file_sha256(path) if path.is_file() else digest
-        if actual != digest:
-            raise WeatherDataError(
-                path, "file", f"sha256 {actual[:12]}…",
-                f"changed since the dataset was written (metadata.yaml records {str(digest)[:12]}…): a truncated or "
-                f"edited file; re-import or regenerate the dataset (an edit on purpose: delete the file's line under "
-                f"'{FILES_KEY}' in metadata.yaml)",
-            )
-
-
-def _read_table(path: Path, columns: Sequence[str]) -> pd.DataFrame:
-    try:
-        frame = pd.read_parquet(path)
-    except Exception as exc:  # pyarrow raises several types for a truncated or foreign file
-        raise WeatherDataError(path, "file", None, f"not a readable Parquet table ({type(exc).__name__}: {exc})") from None
-    missing = [c for c in columns if c not in frame.columns]
-    if missing:
-        raise WeatherDataError(path, "columns", list(frame.columns), f"the columns {missing} are missing")
-    return frame
-
-
-#: Months whose temperature and sunshine factor a season must give (March…October: the evapotranspiration of the
-#: study's season; other months may be missing and take the nearest month's value).
-REQUIRED_MONTHS = tuple(range(3, 11))
-
-
-def _check_monthly_rows(monthly: pd.DataFrame, file: Path) -> None:
-    """Month numbers 1…12, no month twice, no infinite value (NaN is a missing value: see :func:`check_monthly`)."""
-    month = monthly["month"].to_numpy()
-    bad_month = np.flatnonzero(~np.isin(month, np.arange(1, 13)))
-    if bad_month.size:
-        i = int(bad_month[0])
-        raise WeatherDataError(file, f"season {monthly['season'].iloc[i]}, row {i}", month[i], "month must be 1…12")
-    for column, what in (("air_temperature_c", "air temperature (°C)"), ("sunshine_factor", "sunshine factor K_l")):
-        values = monthly[column].to_numpy(dtype=float)
-        bad = np.flatnonzero(np.isinf(values))
-        if bad.size:
-            i = int(bad[0])
-            raise WeatherDataError(file, f"season {monthly['season'].iloc[i]}, month {int(month[i])}", float(values[i]),
-                                   f"{what} is infinite")
-    dup = monthly.duplicated(["season", "month"])
-    if dup.any():
-        i = int(np.flatnonzero(dup.to_numpy())[0])
-        raise WeatherDataError(file, f"season {monthly['season'].iloc[i]}, month {int(month[i])}", None, "given twice")
-
-
-#: Plausibility of a precipitation record (an import checks it; ``--accept-implausible`` overrides): a season's total
-#: scaled to a year, and the mean amount of its wet hours. Farmland stations get 400–2000 mm a year and wet hours
-#: average 0.5–2 mm (Uppsala: 880 mm/year scaled, 0.8 mm/h); ten times that is the sign of data in 0.1 mm.
-PLAUSIBLE_ANNUAL_TOTAL_MM = 3000.0
-PLAUSIBLE_WET_HOUR_MEAN_MM = 5.0
-#: The study's calendar ends on 1 November (L2020 Table 2: 5520 h from 16 March); a shorter season is warned of.
-CALENDAR_END = "11-01"
-
-
-def implausible_seasons(seasons: Iterable[WeatherSeason]) -> list[str]:
-    """One line per season whose precipitation is implausible (see the limits above), naming season and value."""
-    out = []
-    for s in seasons:
-        p = s.precipitation_mm
-        total = float(p.sum())
-        annual = total * 8760.0 / max(p.size, 1)
-        wet = p[p > 0]
-        mean_wet = float(wet.mean()) if wet.size else 0.0
-        if annual > PLAUSIBLE_ANNUAL_TOTAL_MM:
-            out.append(f"season {s.label}: {total:.0f} mm in {p.size} h ({annual:.0f} mm a year scaled), above "
-                       f"{PLAUSIBLE_ANNUAL_TOTAL_MM:.0f} mm a year")
-        elif mean_wet > PLAUSIBLE_WET_HOUR_MEAN_MM:
-            out.append(f"season {s.label}: wet hours average {mean_wet:.2f} mm, above {PLAUSIBLE_WET_HOUR_MEAN_MM:g} mm")
-    return out
-
-
-def short_seasons(seasons: Iterable[WeatherSeason], until: str = CALENDAR_END) -> list[str]:
-    """One line per season that ends before ``until`` ("MM-DD") of its year: later field work would be left undone."""
-    out = []
-    for s in seasons:
-        need = s.hour_of_date(until)
-        if s.n_hours < need:
-            end = s.start + dt.timedelta(hours=s.n_hours)
-            out.append(f"season {s.label}: {s.n_hours} h, to {end:%d %B}; the study's calendar runs to 1 November "
-                       f"({need} h): later field work will be left undone")
-    return out
-
-
-def check_precipitation(values: np.ndarray, file: Any, season: str, first_row: int = 0) -> None:
-    """Raise :class:`WeatherDataError` on a gap (NaN) or a value outside 0…100 mm/h."""
-    lo, hi = PRECIPITATION_RANGE_MM_PER_H
-    bad = np.flatnonzero(np.isnan(values) | (values < lo) | (values > hi))
-    if bad.size:
-        i = int(bad[0])
-        v = values[i]
-        problem = "gap (missing value)" if np.isnan(v) else f"precipitation outside {lo}…{hi} mm/h"
-        raise WeatherDataError(file, f"season {season}, row {first_row + i}", float(v), problem)
-
-
-def check_monthly(temp_c: np.ndarray, sunshine: np.ndarray, file: Any, season: str) -> None:
-    """Raise on monthly temperature outside −50…50 °C or K_l outside 0…1.5 (±inf included), or on a missing
-    value (NaN) in March…October, which the water balance needs; other months may be missing."""
-    for arr, (lo, hi), what in (
-        (temp_c, TEMPERATURE_RANGE_C, "air temperature (°C)"),
-        (sunshine, SUNSHINE_FACTOR_RANGE, "sunshine factor K_l"),
-    ):
-        bad = np.flatnonzero(~np.isnan(arr) & ((arr < lo) | (arr > hi)))
-        if bad.size:
-            m = int(bad[0])
-            raise WeatherDataError(file, f"season {season}, month {m + 1}", float(arr[m]), f"{what} outside {lo}…{hi}")
-        for m in REQUIRED_MONTHS:
-            if np.isnan(arr[m - 1]):
-                raise WeatherDataError(file, f"season {season}, month {m}", float("nan"),
-                                       f"{what} is missing; March…October are needed (the evapotranspiration of the "
-                                       "season), other months take the nearest month's value")
+def _stored_season(row: Any, by_season: dict[str, pd.DataFrame], monthly_by: dict[str, pd.DataFrame],
+                   directory: Path) -> WeatherSeason:
+    """One season of a dataset folder from its ``seasons.parquet`` row and its precipitation and monthly rows."""
+    pfile = directory / "precipitation.parquet"
+    label = str(row.season)
+    if label not in by_season:
+        raise WeatherDataError(pfile, f"season {label}", None, "no precipitation rows")
+    p = by_season[label].sort_values("hour")
+    hours = p["hour"].to_numpy()
+    values = p["precipitation_mm"].to_numpy(dtype=float)
+    expected = np.arange(int(row.n_hours))
+    if hours.size != expected.size or not np.array_equal(hours, expected):
+        missing = np.setdiff1d(expected, hours)
+        where = int(missing[0]) if missing.size else int(hours[np.argmax(np.diff(hours, prepend=-1) != 1)])
+        raise WeatherDataError(pfile, f"season {label}, hour {where}", None, "gap in the hourly series")
+    check_precipitation(values, pfile, label)
+    temp = np.full(12, np.nan)
+    sun = np.full(12, np.nan)
+    if label in monthly_by:
+        mdf = monthly_by[label]
+        temp[mdf["month"].to_numpy() - 1] = mdf["air_temperature_c"].to_numpy(dtype=float)
+        sun[mdf["month"].to_numpy() - 1] = mdf["sunshine_factor"].to_numpy(dtype=float)
+    check_monthly(temp, sun, directory / "monthly.parquet", label)
+    heat = float(row.heat_index)
+    check_heat_index(heat, directory / "seasons.parquet", label)
+    return WeatherSeason(
+        label=label,
+        year=None if pd.isna(row.year) else int(row.year),
+        season_start=str(row.season_start),
+        precipitation_mm=values,
+        air_temperature_c=temp,
+        sunshine_factor=sun,
+        heat_index=heat,
+    )

@@ -27,17 +27,20 @@ import numpy as np
 
 from fleetsim._version import __version__
 from fleetsim.exceptions import WeatherDataError
-from fleetsim.weather.dataset import (
+from fleetsim.weather.checks import (
     PRECIPITATION_RANGE_MM_PER_H,
     SUNSHINE_FACTOR_RANGE,
     TEMPERATURE_RANGE_C,
-    WeatherDataset,
-    WeatherSeason,
     check_monthly,
     check_precipitation,
-    input_file_record,
+    validate_season_start,
+)
+from fleetsim.weather.dataset import (
+    WeatherDataset,
+    WeatherSeason,
     thornthwaite_heat_index,
 )
+from fleetsim.weather.files import input_file_record
 
 MONTHS: tuple[str, ...] = ("jan", "feb", "mar", "apr", "may", "jun", "jul", "aug", "sep", "oct", "nov", "dec")
 
@@ -253,7 +256,7 @@ def import_table(
     season_start : "MM-DD" of hour 0.
     name, stations, source, licence, time_zone : recorded in the metadata.
     """
-    _validate_season_start(season_start)
+    validate_season_start(season_start)
     ptable = read_precipitation_table(precipitation)
     ttable = read_monthly_table(temperature, "temperature")
     stable = read_monthly_table(sunshine, "sunshine")
@@ -278,7 +281,27 @@ def import_table(
                 heat_index=trow.heat_index_or_compute(ttable.path),
             )
         )
-    metadata: dict[str, Any] = {
+    files = [
+        input_file_record(ptable.path, "precipitation"),
+        input_file_record(ttable.path, "temperature"),
+        input_file_record(stable.path, "sunshine"),
+    ]
+    metadata = _metadata(name, stations, source, licence, time_zone, season_start, ptable.n_hours, files)
+    return WeatherDataset(name=name, seasons=tuple(seasons), metadata=metadata)
+
+
+def _metadata(
+    name: str,
+    stations: Sequence[str],
+    source: str,
+    licence: str,
+    time_zone: str,
+    season_start: str,
+    n_hours: int,
+    files: list[dict[str, str]],
+) -> dict[str, Any]:
+    """metadata.yaml of a wide-table import."""
+    return {
         "name": name,
         "stations": list(stations),
         "source": source,
@@ -292,26 +315,11 @@ def import_table(
             "hour": "hours since the season start",
         },
         "season_start": season_start,
-        "n_hours": ptable.n_hours,
+        "n_hours": n_hours,
         "provenance": {
             "kind": "imported",
             "reader": "fleetsim.weather.tables.import_table",
             "fleetsim_version": __version__,
-            "files": [
-                input_file_record(ptable.path, "precipitation"),
-                input_file_record(ttable.path, "temperature"),
-                input_file_record(stable.path, "sunshine"),
-            ],
+            "files": files,
         },
     }
-    return WeatherDataset(name=name, seasons=tuple(seasons), metadata=metadata)
-
-
-def _validate_season_start(season_start: str) -> None:
-    import datetime as dt
-
-    try:
-        month, day = (int(x) for x in season_start.split("-"))
-        dt.date(2001, month, day)
-    except (ValueError, TypeError):
-        raise WeatherDataError("season_start", "season_start", season_start, "expected 'MM-DD', e.g. '03-16'") from None

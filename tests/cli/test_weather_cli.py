@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+import fleetsim.weather
 from fleetsim.cli import main
 from fleetsim.weather.dataset import WeatherDataset, WeatherSeason
 from fleetsim.weather.stats import COLUMNS
@@ -127,8 +128,8 @@ def test_stats_of_a_missing_folder_fails(tmp_path: Path, capsys: pytest.CaptureF
 
 @pytest.fixture
 def fake_generator(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> Path:
-    """A stand-in for fleetsim.weather.generator with its interface (load_parameters, generate)."""
-    module = types.ModuleType("fleetsim.weather.generator")
+    """A stand-in for the generator's interface in fleetsim.weather (load_parameters, generate)."""
+    module = types.ModuleType("fake_generator")
     calls: list[tuple[object, int, int]] = []
 
     def load_parameters(path: Path) -> dict[str, object]:
@@ -147,7 +148,9 @@ def fake_generator(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> Path:
     module.load_parameters = load_parameters  # type: ignore[attr-defined]
     module.generate = generate  # type: ignore[attr-defined]
     module.calls = calls  # type: ignore[attr-defined]
-    monkeypatch.setitem(sys.modules, "fleetsim.weather.generator", module)
+    monkeypatch.setattr(fleetsim.weather, "load_parameters", load_parameters)
+    monkeypatch.setattr(fleetsim.weather, "generate", generate)
+    monkeypatch.setitem(sys.modules, "fake_generator", module)
     params = tmp_path / "generator.yaml"
     params.write_text("{}\n")
     return params
@@ -159,7 +162,7 @@ def test_synth_writes_the_generated_seasons(tmp_path: Path, fake_generator: Path
     assert "3 season(s) (1, 2, 3), 10 h each" in capsys.readouterr().out
     ds = WeatherDataset.load(out)
     assert ds.labels == ["1", "2", "3"] and ds.name == "synth"
-    assert sys.modules["fleetsim.weather.generator"].calls == [({"path": str(fake_generator)}, 3, 7)]  # type: ignore[attr-defined]
+    assert sys.modules["fake_generator"].calls == [({"path": str(fake_generator)}, 3, 7)]  # type: ignore[attr-defined]
 
 
 def test_synth_failure_writes_nothing(tmp_path: Path, fake_generator: Path, capsys: pytest.CaptureFixture[str]) -> None:
