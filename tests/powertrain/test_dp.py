@@ -21,12 +21,12 @@ from fleetsim.powertrain.series_hybrid.dp import (
     DPPrices,
     DPResult,
     DPSettings,
-    _feasible_band,
-    _outcome_arrays,
     dp_prices,
     soc_grid,
     solve_dp,
 )
+from fleetsim.powertrain.series_hybrid.dp.band import feasible_band as _feasible_band
+from fleetsim.powertrain.series_hybrid.dp.stage import outcome_arrays as _outcome_arrays
 from fleetsim.powertrain.series_hybrid.duty_cycle import generate_vineyard_day
 from fleetsim.powertrain.series_hybrid.model import (
     ControlOutcomes,

@@ -1,6 +1,6 @@
 """Compiled (numba) inner loops of the series-hybrid DP (:func:`fleetsim.powertrain.series_hybrid.dp.solve_dp`).
 
-The numpy formulation of ``dp.py`` spends its time in ≈ 10 numpy calls per 1-s step on (8, S) arrays, each
+The numpy formulation (``backward.py``, ``forward.py``, ``band.py``) spends its time in ≈ 10 numpy calls per 1-s step on (8, S) arrays, each
 costing more interpreter overhead than arithmetic (S = 86 at grid 0.01). These kernels run the whole
 backward recursion over time (:func:`backward_kernel`), the whole forward simulation
 (:func:`forward_kernel`) and the region-by-region feasible-band recursion (:func:`band_kernel`) in compiled
@@ -9,7 +9,7 @@ code instead.
 They are written to give **bit-identical** numbers to the numpy reference path (``backend="numpy"``): the same
 floating-point operations in the same order (no ``fastmath``, so no reassociation or fused multiply-add), the
 first index on ties of an argmin, the same nearest-admissible filling of the grid outside the feasible band.
-Infinite costs are the large finite number ``big`` (``dp._BIG``) as in the reference.
+Infinite costs are the large finite number ``big`` (``settings.BIG_EUR``) as in the reference.
 
 Compiled once per machine and cached on disk (``cache=True``, in ``__pycache__`` beside this file); every
 array argument is C-contiguous with a fixed dtype so that one specialisation serves every call.
@@ -65,6 +65,8 @@ def _stage_plus_future(
         w[c, s] = x
 
 
+# 139 lines: one compiled loop over time; a call per step to smaller kernels would cost speed and the long
+# argument list mirrors BackwardProblem field by field.
 @njit(cache=True, nogil=True)
 def backward_kernel(
     padded: np.ndarray,
@@ -207,6 +209,8 @@ def backward_kernel(
                 padded[p, pad + s] = best[s]
 
 
+# 102 lines: the forward loop mirrors forward.forward_numpy statement by statement (bit-identity is checked
+# by reading the two side by side); splitting it would cost a compiled call per step.
 @njit(cache=True, nogil=True)
 def forward_kernel(
     policy: np.ndarray,
@@ -233,7 +237,7 @@ def forward_kernel(
 ) -> tuple[int, int]:
     """Forward simulation of the optimal policy from the true (off-grid) SoC, in place.
 
-    The same rules as ``dp._forward`` (see there): with stored costs (``w_store`` of length T) the control
+    The same rules as ``forward.forward_numpy`` (see there): with stored costs (``w_store`` of length T) the control
     minimises the interpolated W at the true SoC plus the transition cost from the previous control,
     otherwise the int8 policy of the nearest grid point; a control not admissible at the true SoC is replaced
     by the admissible one of least cost (W-based, or the immediate cost in policy mode) and counted.
@@ -326,7 +330,7 @@ def band_kernel(
     low: np.ndarray,
     high: np.ndarray,
 ) -> None:
-    """The feasible SoC band [low(t), high(t)] stepped exactly, region by region (``dp._feasible_band``).
+    """The feasible SoC band [low(t), high(t)] stepped exactly, region by region (``band._band_stepwise``).
 
     Per step and feasible control: the smallest SoC s with s + ΔSoC(s) ≥ low(t + 1) and the largest with
     s + ΔSoC(s) ≤ high(t + 1), ΔSoC taken in the region of s (``d_lo`` below ``regen_soc``, ``d_hi`` at or
