@@ -3,16 +3,14 @@
 from __future__ import annotations
 
 import argparse
-import importlib
 import json
 import logging
 import sys
 from pathlib import Path
-from typing import Any
 
 from fleetsim.cli.progress import progress_lines
 from fleetsim.exceptions import ConfigError
-from fleetsim.weather.season_labels import SEASONS_HELP
+from fleetsim.weather import SEASONS_HELP
 
 log = logging.getLogger(__name__)
 
@@ -55,21 +53,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
 
 
 def run_command(args: argparse.Namespace) -> int:
-    from fleetsim.config.load import read_yaml
-
     if args.workers is not None and args.workers < 1:
         raise ConfigError("command line", "--workers", args.workers, "a whole number ≥ 1")
     if args.scheduler and args.executor != "dask":
         raise ConfigError("command line", "--scheduler", args.scheduler, "only with --executor dask")
-    data = read_yaml(args.experiment)
-    if data.get("kind") == "series_hybrid_sizing":
-        return _sizing(args, data)
 
     say = progress_lines(args.quiet)
     say(f"reading {args.experiment}, its farm and weather, and planning the scenario-years …")
-    from fleetsim.batch import plan_batch, run_batch
-    from fleetsim.batch.summary import format_table
-    from fleetsim.batch.synth_cache import parse_seasons_option
+    from fleetsim.batch import format_table, parse_seasons_option, plan_batch, run_batch
 
     seasons = parse_seasons_option(args.seasons) if args.seasons is not None else None
     if args.executor == "dask":
@@ -85,7 +76,9 @@ def run_command(args: argparse.Namespace) -> int:
     outcome = run_batch(plan, executor=args.executor, workers=args.workers, scheduler=args.scheduler,
                         progress=not args.quiet)
     out = outcome.out_dir
-    if not args.quiet:
+    if not args.quiet and plan.kind == "series_hybrid_sizing":  # PE2024's sizing (SPEC §12.3): its summary.json
+        print(json.dumps(outcome.summary, indent=2, default=str))
+    elif not args.quiet:
         print(f"{plan.experiment.name}: {outcome.n_total} scenario-years ({outcome.n_ok} ok, {outcome.n_error} error"
               f"{', ' + str(outcome.n_resumed) + ' resumed' if outcome.n_resumed else ''}) in {outcome.wall_s:.1f} s → {out}")
         print(f"model profile: {plan.experiment.spec.model_profile}"
@@ -98,7 +91,7 @@ def run_command(args: argparse.Namespace) -> int:
     if outcome.n_error:
         import pyarrow.parquet as pq
 
-        from fleetsim.batch.summary import format_errors
+        from fleetsim.batch import format_errors
 
         print("fleetsim: " + format_errors(pq.read_table(out / "runs.parquet", columns=["system", "status", "error"])
                                            .to_pandas()), file=sys.stderr)
@@ -108,12 +101,8 @@ def run_command(args: argparse.Namespace) -> int:
 
 
 def _figures(out: Path, quiet: bool) -> int:
-    try:
-        report = importlib.import_module("fleetsim.report")
-        make_report = report.make_report
-    except (ImportError, AttributeError):
-        log.info("fleetsim.report.make_report is not available: no figures")
-        return 0
+    from fleetsim.report import make_report  # here, so that the other commands do not load matplotlib
+
     try:
         paths = make_report(out, progress=progress_lines(quiet))
     except Exception as exc:  # noqa: BLE001 - the results are stored; say what failed and exit non-zero
@@ -124,12 +113,3 @@ def _figures(out: Path, quiet: bool) -> int:
         print(f"{len(paths)} figure(s) in {Path(paths[0]).parent}")
     return EXIT_OK
 
-
-def _sizing(args: argparse.Namespace, data: dict[str, Any]) -> int:
-    """``kind: series_hybrid_sizing``: PE2024's sizing search (SPEC §12.3), run by its own module, which resolves
-    the output folder (``--out``, else the file's ``out``, else ``results/<name>``) and writes its own files."""
-    module = importlib.import_module("fleetsim.powertrain.series_hybrid.experiment")
-    summary = module.run_sizing_experiment(args.experiment, args.out, workers=args.workers, progress=not args.quiet)
-    if not args.quiet and summary is not None:
-        print(json.dumps(summary, indent=2, default=str) if isinstance(summary, dict) else summary)
-    return 0

@@ -246,12 +246,11 @@ def _import_table(args: argparse.Namespace) -> int:
 
 
 def _synth(args: argparse.Namespace) -> int:
-    from fleetsim.paths import WEATHER_DIR
-    from fleetsim.weather import generate, load_parameters
+    from fleetsim.weather import BUNDLED_PARAMETER_FILE, generate, load_parameters
 
     if args.seasons < 1:
         raise ConfigError("command line", "--seasons", args.seasons, "must be at least 1")
-    params_path = args.params or WEATHER_DIR / "uppsala" / "generator.yaml"
+    params_path = args.params or BUNDLED_PARAMETER_FILE
     if not Path(params_path).is_file():
         raise ConfigError("command line", "--params", str(params_path), "generator parameter file not found")
     name = args.name or args.out.name

@@ -13,13 +13,17 @@ This ``__all__`` is the public surface the command line uses (``from fleetsim.we
 from __future__ import annotations
 
 from fleetsim.weather.dataset import WeatherDataset, WeatherSeason
-from fleetsim.weather.generator import generate, load_parameters
+from fleetsim.weather.generator import BUNDLED_PARAMETER_FILE, generate, load_parameters
 from fleetsim.weather.plausibility import implausible_seasons, short_seasons
+from fleetsim.weather.season_labels import SEASONS_HELP, SEASONS_HINT
 from fleetsim.weather.smhi import import_smhi
 from fleetsim.weather.stats import dataset_statistics
 from fleetsim.weather.tables import import_table
 
 __all__ = [
+    "BUNDLED_PARAMETER_FILE",
+    "SEASONS_HELP",
+    "SEASONS_HINT",
     "WeatherDataset",
     "WeatherSeason",
     "dataset_statistics",

@@ -13,6 +13,7 @@ from __future__ import annotations
 from fleetsim.weather.generator.parameter_file import load_parameters, parse_parameters
 from fleetsim.weather.generator.parameters import (
     AMOUNT_RESOLUTION_MM,
+    BUNDLED_PARAMETER_FILE,
     BUNDLED_SEED,
     GENERATOR_NAME,
     GENERATOR_VERSION,
@@ -34,6 +35,7 @@ from fleetsim.weather.generator.sampling import (
 
 __all__ = [
     "AMOUNT_RESOLUTION_MM",
+    "BUNDLED_PARAMETER_FILE",
     "BUNDLED_SEED",
     "GENERATOR_NAME",
     "GENERATOR_VERSION",

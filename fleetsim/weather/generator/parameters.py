@@ -15,11 +15,15 @@ from typing import Any
 import numpy as np
 import yaml
 
+from fleetsim.paths import WEATHER_DIR
+
 #: The name of the generator recorded in parameter files and synthetic datasets (the package's import path).
 GENERATOR_NAME = "fleetsim.weather.generator"
 #: Seed of the bundled 30 seasons (weather/uppsala): fixed before any result was looked at — the online publication
 #: date of Lagnelöv et al. (2020), 14 April 2020 — and never chosen by whether its seasons pass a criterion.
 BUNDLED_SEED = 20200414
+#: The parameters of the bundled seasons: fitted to the 30 observed Uppsala seasons (tools/fit_uppsala_weather.py).
+BUNDLED_PARAMETER_FILE: Path = WEATHER_DIR / "uppsala" / "generator.yaml"
 #: Bumped whenever the same parameters and seed would give different seasons.
 GENERATOR_VERSION = "1.0"
 SCHEMA = "fleetsim.weather.generator/1"

@@ -99,19 +99,9 @@ def import_smhi(
     validate_season_start(season_start)
     drop = _checked_options(precipitation, fill, n_hours, drop_quality)
     tz = ZoneInfo(time_zone)
-    p_series = _read_role(precipitation, "precipitation", (7, 5) if spread_daily else (7,))
-    t_series = _read_role(temperature, "temperature", (22, 2))
-    s_series = _read_role(sunshine, "sunshine", (10,))
-    t_table = read_monthly_table(temperature_table, "temperature") if temperature_table is not None else None
-    s_table = read_monthly_table(sunshine_table, "sunshine") if sunshine_table is not None else None
-    if not t_series and t_table is None:
-        raise WeatherDataError(
-            "import_smhi", "temperature", [], "monthly temperatures are needed: give SMHI temperature files (parameter 22 or 2) or a temperature table"
-        )
-    if not s_series and s_table is None:
-        raise WeatherDataError(
-            "import_smhi", "sunshine", [], "sunshine factors are needed: give SMHI sunshine files (parameter 10) or a sunshine table (--sunshine-table)"
-        )
+    p_series, t_series, s_series, t_table, s_table = _read_inputs(
+        precipitation, temperature, sunshine, spread_daily, temperature_table, sunshine_table
+    )
 
     hourly = hourly_precipitation(p_series, drop)
     years = _season_years(hourly, p_series[0].path, season_start, n_hours, time_zone)
@@ -164,6 +154,31 @@ def _checked_options(precipitation: Sequence[str | Path], fill: str | None, n_ho
     if not precipitation:
         raise WeatherDataError("import_smhi", "precipitation", [], "at least one precipitation file is needed")
     return drop
+
+
+def _read_inputs(
+    precipitation: Sequence[str | Path],
+    temperature: Sequence[str | Path],
+    sunshine: Sequence[str | Path],
+    spread_daily: bool,
+    temperature_table: str | Path | None,
+    sunshine_table: str | Path | None,
+) -> tuple[list[SmhiSeries], list[SmhiSeries], list[SmhiSeries], MonthlyTable | None, MonthlyTable | None]:
+    """Read every input file; temperatures and sunshine factors must each come from files or a table."""
+    p_series = _read_role(precipitation, "precipitation", (7, 5) if spread_daily else (7,))
+    t_series = _read_role(temperature, "temperature", (22, 2))
+    s_series = _read_role(sunshine, "sunshine", (10,))
+    t_table = read_monthly_table(temperature_table, "temperature") if temperature_table is not None else None
+    s_table = read_monthly_table(sunshine_table, "sunshine") if sunshine_table is not None else None
+    if not t_series and t_table is None:
+        raise WeatherDataError(
+            "import_smhi", "temperature", [], "monthly temperatures are needed: give SMHI temperature files (parameter 22 or 2) or a temperature table"
+        )
+    if not s_series and s_table is None:
+        raise WeatherDataError(
+            "import_smhi", "sunshine", [], "sunshine factors are needed: give SMHI sunshine files (parameter 10) or a sunshine table (--sunshine-table)"
+        )
+    return p_series, t_series, s_series, t_table, s_table
 
 
 def _read_role(paths: Sequence[str | Path], role: str, allowed: tuple[int, ...]) -> list[SmhiSeries]:
