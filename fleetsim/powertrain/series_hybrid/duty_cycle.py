@@ -18,10 +18,10 @@ from typing import Callable
 import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
-from scipy.signal import lfilter
 
 from fleetsim.exceptions import DataError
 from fleetsim.paths import DATA_DIR
+from fleetsim.physics.noise import ar1_standardised
 from fleetsim.powertrain.series_hybrid.model import DutyCycle, SeriesHybridParameters, default_parameters
 
 DEFAULT_TABLE4_PATH: Path = DATA_DIR / "duty_cycles" / "table4.csv"
@@ -167,17 +167,6 @@ def day_plan(seed: int, params: SeriesHybridParameters, table: dict[str, Operati
     return order + heavy
 
 
-def _ar1_standard(rng: np.random.Generator, n: int, correlation_time_s: float, dt_s: float) -> NDArray[np.float64]:
-    """AR(1) series with zero sample mean and unit sample standard deviation [-]."""
-    phi = float(np.exp(-dt_s / correlation_time_s))
-    noise = rng.standard_normal(n)
-    noise[0] /= np.sqrt(1.0 - phi * phi)  # stationary start
-    z = lfilter([np.sqrt(1.0 - phi * phi)], [1.0, -phi], noise)
-    z -= z.mean()
-    sd = z.std()
-    return z / sd if sd > 0.0 else z
-
-
 def _positive_shape(z: NDArray[np.float64], cv: float) -> NDArray[np.float64]:
     """Positive series of sample mean exactly 1 and coefficient of variation ≈ cv (lognormal) [-]."""
     s = np.exp(cv * z)
@@ -217,10 +206,10 @@ def generate_operation(
     tau = params.cycle_correlation_time_s
     rho_vs = params.cycle_load_speed_correlation
 
-    z_speed = _ar1_standard(rng, n, tau, dt_s)
+    z_speed = ar1_standardised(rng, n, tau, dt_s)
 
     def correlated() -> NDArray[np.float64]:
-        z = rho_vs * z_speed + np.sqrt(1.0 - rho_vs**2) * _ar1_standard(rng, n, tau, dt_s)
+        z = rho_vs * z_speed + np.sqrt(1.0 - rho_vs**2) * ar1_standardised(rng, n, tau, dt_s)
         return (z - z.mean()) / z.std()
 
     if spec.speed_profile == "trapezoid":
