@@ -112,6 +112,13 @@ def _write_broken(tmp_path, edit):
         (lambda d: d["monthly_climate"].update(sd="wide"), "monthly_climate.sd"),
         (lambda d: d["heat_index"].update(slope=None), "heat_index.slope"),
         (lambda d: d.update(schema="other/9"), "schema"),
+        (lambda d: d["heat_index"].update(slop=1.0), "heat_index.slop"),
+        (lambda d: d["precipitation"]["variability"].update(season_correlation="0.5"),
+         "precipitation.variability.season_correlation"),
+        (lambda d: d["precipitation"]["months"].update({13: d["precipitation"]["months"][5]}),
+         "precipitation.months.13"),
+        (lambda d: d["monthly_climate"]["correlation"][0].__setitem__(1, 0.9), "monthly_climate.correlation"),
+        (lambda d: d["probabilities"].pop(), "probabilities"),
     ],
 )  # fmt: skip
 def test_bad_parameter_file_names_file_and_field(tmp_path, edit, field):
@@ -120,6 +127,21 @@ def test_bad_parameter_file_names_file_and_field(tmp_path, edit, field):
         load_parameters(path)
     assert isinstance(err.value, FleetsimError)
     assert str(path) in str(err.value) and field in str(err.value)
+
+
+def test_parameter_file_errors_say_value_and_what_is_allowed(tmp_path):
+    path = _write_broken(tmp_path, lambda d: d["heat_index"].update(slop=1.0))
+    with pytest.raises(ConfigError, match="unknown key"):
+        load_parameters(path)
+    path = _write_broken(tmp_path, lambda d: d["precipitation"]["variability"].update(season_occurrence_sd=7.0))
+    with pytest.raises(ConfigError) as err:
+        load_parameters(path)
+    assert err.value.field == "precipitation.variability.season_occurrence_sd" and err.value.value == 7.0
+    assert "less than or equal to 5" in err.value.allowed
+    path = _write_broken(tmp_path, lambda d: d["precipitation"]["months"][5]["dry_spell_h"].append(1e6))
+    with pytest.raises(ConfigError) as err:
+        load_parameters(path)
+    assert err.value.field == "precipitation.months.5.dry_spell_h" and err.value.value == "31 values"
 
 
 def test_missing_parameter_file(tmp_path):
