@@ -114,6 +114,16 @@ def test_field_run_time_equation_14() -> None:
         field_run_time_h(31.3, 0.9, 0.0)
 
 
+@settings(max_examples=200, deadline=None)
+@given(wheel_kwh=st.floats(0.0, 1e4), road_kwh=st.floats(0.0, 50.0), power_kw=st.floats(1e-3, 500.0))
+def test_field_run_time_scalars_give_the_bits_of_the_array_form(wheel_kwh: float, road_kwh: float,
+                                                                 power_kw: float) -> None:
+    # the DES calls Eq. 14 with Python floats; 0-d arrays take the numpy path: both must agree to the bit
+    scalar = field_run_time_h(wheel_kwh, road_kwh, power_kw)
+    array = field_run_time_h(np.array(wheel_kwh), np.array(road_kwh), np.array(power_kw))
+    assert type(scalar) is float and scalar == array and scalar >= 0.0
+
+
 @settings(max_examples=50, deadline=None)
 @given(wheel_kwh=st.floats(0.0, 1e4), eta_b=st.floats(0.5, 1.0), eta_m=st.floats(0.5, 1.0),
        eta_t=st.floats(0.5, 1.0))
