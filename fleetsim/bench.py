@@ -23,13 +23,14 @@ import statistics
 import sys
 import tempfile
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
 import simpy
 
 from fleetsim.paths import EXPERIMENTS_DIR
+from fleetsim.powertrain.series_hybrid.model import SeriesHybridConfig
 
 log = logging.getLogger(__name__)
 
@@ -135,7 +136,7 @@ def bench_table3(full: bool = False, sample_seasons: int = 1, workers: int | Non
     time is extrapolated linearly in the number of scenario-years (a scenario-year's cost does not depend on how
     many others run).
     """
-    from fleetsim.batch.runner import plan_batch, run_batch
+    from fleetsim.batch import plan_batch, run_batch
 
     path = EXPERIMENTS_DIR / "table3_sweep.yaml"
     with tempfile.TemporaryDirectory(prefix="fleetsim-bench-") as tmp:
@@ -158,6 +159,61 @@ def bench_table3(full: bool = False, sample_seasons: int = 1, workers: int | Non
         "table3_extrapolated": not full,
         "table3_errors": outcome.n_error,
     }
+
+
+#: The configuration timed by :func:`bench_dp` (a mid-grid, feasible one).
+BENCH_CONFIG = SeriesHybridConfig(ice_kw=50.0, generator_kw=50.0, battery_kwh=40.0, gear_ratio=0.25)
+
+
+def bench_dp(
+    soc_steps: Sequence[float] = (0.05, 0.01, 0.001),
+    *,
+    seed: int = 2024,
+    config: SeriesHybridConfig | None = None,
+    repeats: int = 1,
+) -> dict[str, float]:
+    """Wall time of one DP solve (backward + forward) of the generated 8-h day per SoC grid [s].
+
+    Returns
+    -------
+    dict
+        ``dp_cycle_s_<step>`` (best of ``repeats``) for every step, ``control_outcomes_s`` (the model's
+        SoC-independent outcomes, computed once and not included) and ``dp_cycle_steps``.
+    """
+    from fleetsim.powertrain.series_hybrid.dp import solve_dp
+    from fleetsim.powertrain.series_hybrid.duty_cycle import generate_vineyard_day
+    from fleetsim.powertrain.series_hybrid.model import control_outcomes, ice_start_fuel_g, load_parameters
+
+    config = BENCH_CONFIG if config is None else config
+    params = load_parameters()
+    cycle = generate_vineyard_day(seed, params)
+    t0 = time.perf_counter()
+    outcomes = control_outcomes(config, cycle, params)
+    out: dict[str, float] = {"control_outcomes_s": time.perf_counter() - t0, "dp_cycle_steps": float(len(cycle.time_s))}
+    start = ice_start_fuel_g(config, params)
+    # the process's first solve loads numba's compiled kernels (~0.6 s once): not part of a solve's time
+    solve_dp(outcomes, config.battery_kwh, params, soc_step=max(soc_steps), start_fuel_g=start)
+    for step in soc_steps:
+        best = float("inf")
+        for _ in range(max(1, repeats)):
+            t0 = time.perf_counter()
+            solve_dp(outcomes, config.battery_kwh, params, soc_step=step, start_fuel_g=start)
+            best = min(best, time.perf_counter() - t0)
+        out[f"dp_cycle_s_{step:g}"] = best
+    return out
+
+
+def bench_sizing(soc_step: float = 0.01, workers: int | None = None, *, seed: int = 2024) -> float:
+    """Wall time of the full sizing search (648 configurations of PE2024 §4.1) on the generated day [s]."""
+    from fleetsim.powertrain.series_hybrid.duty_cycle import generate_vineyard_day
+    from fleetsim.powertrain.series_hybrid.model import load_parameters
+    from fleetsim.powertrain.series_hybrid.sizing import SizingGrid, run_sizing
+
+    params = load_parameters()
+    cycle = generate_vineyard_day(seed, params)
+    t0 = time.perf_counter()
+    run_sizing(cycle, params, SizingGrid.from_parameters(params), soc_step, workers=workers)
+    return time.perf_counter() - t0
 
 
 def peak_rss_mb() -> float:
@@ -191,8 +247,6 @@ def run_all(
         after["table3"] = peak_rss_mb()
     if "dp" in parts:
         report("series-hybrid DP on the 8-h cycle …")
-        from fleetsim.powertrain.series_hybrid.bench import bench_dp
-
         dp = bench_dp()
         out["dp_cycle_s"] = {k[len("dp_cycle_s_"):]: v for k, v in dp.items() if k.startswith("dp_cycle_s_")}
         out["dp_control_outcomes_s"] = dp["control_outcomes_s"]
@@ -200,8 +254,6 @@ def run_all(
         after["dp"] = peak_rss_mb()
     if "sizing" in parts:
         report("series-hybrid sizing search …")
-        from fleetsim.powertrain.series_hybrid.bench import bench_sizing
-
         out["sizing_wall_s"] = bench_sizing(workers=workers)
         after["sizing"] = peak_rss_mb()
     out["peak_rss_mb"] = peak_rss_mb()

@@ -1,9 +1,26 @@
-"""fleetsim.batch: scenario expansion, executors, the Parquet results store with resume, summary and manifest.
+"""fleetsim.batch: experiment kinds, scenario expansion, executors, the Parquet results store with resume, summary
+and manifest.
 
-Entry points: :func:`plan_batch` (validate, write nothing), :func:`run_batch` (run and store), and
-:func:`run_experiment` (both). See docs/batch.md.
+Entry points (the command line uses only these): :func:`plan_batch` (validate any kind of experiment, write
+nothing), :func:`run_batch` (run and store), :func:`run_experiment` (both), and the printers of a fleet batch
+(:func:`format_table`, :func:`format_errors`) and the ``--seasons`` parser. See docs/batch.md.
 """
 
-from fleetsim.batch.runner import BatchOutcome, BatchPlan, plan_batch, run_batch, run_experiment
+from fleetsim.batch.kinds.fleet import BatchOutcome, BatchPlan
+from fleetsim.batch.kinds.sizing import SizingOutcome, SizingPlan
+from fleetsim.batch.runner import plan_batch, run_batch, run_experiment
+from fleetsim.batch.summary import format_errors, format_table
+from fleetsim.batch.synth_cache import parse_seasons_option
 
-__all__ = ["BatchOutcome", "BatchPlan", "plan_batch", "run_batch", "run_experiment"]
+__all__ = [
+    "BatchOutcome",
+    "BatchPlan",
+    "SizingOutcome",
+    "SizingPlan",
+    "format_errors",
+    "format_table",
+    "parse_seasons_option",
+    "plan_batch",
+    "run_batch",
+    "run_experiment",
+]

@@ -1,8 +1,11 @@
 """Executors (SPEC §14): the same chunk function run serially, on a local process pool, or on dask.distributed.
 
-Every executor yields :class:`~fleetsim.batch.worker.ChunkResult` objects as chunks finish (in any order); the
-driver stores them. Results do not depend on the executor: each scenario-year is a pure function of its specs, its
-season and its own seed, and the store writes the final tables in canonical order.
+An executor runs ``task(context, orders)`` for every chunk of work-unit numbers and yields the results as chunks
+finish (in any order); the driver stores them. The task is the experiment kind's pure, picklable function
+(fleetsim.batch.kinds: a fleet kind's chunk of scenario-years → :class:`~fleetsim.batch.worker.ChunkResult`, a
+sizing kind's chunk of configurations → their DP outcomes), the context what every unit needs, sent once per worker.
+Results do not depend on the executor: each unit is a pure function of the context and its number, and the kind
+writes its tables in canonical order.
 """
 
 from __future__ import annotations
@@ -10,11 +13,12 @@ from __future__ import annotations
 import logging
 import multiprocessing
 import os
-from collections.abc import Iterator, Sequence
+import signal
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from typing import Literal, Protocol
+from typing import Any, Literal, Protocol
 
-from fleetsim.batch.worker import BatchContext, ChunkResult, init_worker, run_chunk, run_chunk_in_worker, run_chunk_remote
+from fleetsim.batch.worker import run_chunk, watch_parent
 from fleetsim.exceptions import FleetsimError
 
 log = logging.getLogger(__name__)
@@ -23,12 +27,17 @@ ExecutorName = Literal["serial", "local", "dask"]
 EXECUTORS: tuple[str, ...] = ("serial", "local", "dask")
 
 
+#: A kind's work: ``task(context, orders)`` → the result of the chunk (with an ``orders`` attribute); a module-level
+#: function, so that a process pool or Dask can send it by name.
+Task = Callable[[Any, Sequence[int]], Any]
+
+
 class Executor(Protocol):
     name: str
     workers: int
 
-    def run(self, ctx: BatchContext, chunks: Sequence[Sequence[int]]) -> Iterator[ChunkResult]:
-        """Run every chunk (a sequence of ``order`` numbers); yield results as they finish."""
+    def run(self, ctx: Any, chunks: Sequence[Sequence[int]], task: Task = run_chunk) -> Iterator[Any]:
+        """Run ``task(ctx, orders)`` for every chunk (a sequence of ``order`` numbers); yield results as they finish."""
         ...
 
 
@@ -38,9 +47,9 @@ class SerialExecutor:
     name = "serial"
     workers = 1
 
-    def run(self, ctx: BatchContext, chunks: Sequence[Sequence[int]]) -> Iterator[ChunkResult]:
+    def run(self, ctx: Any, chunks: Sequence[Sequence[int]], task: Task = run_chunk) -> Iterator[Any]:
         for orders in chunks:
-            yield run_chunk(ctx, orders)
+            yield task(ctx, orders)
 
 
 class LocalExecutor:
@@ -56,14 +65,14 @@ class LocalExecutor:
     def __init__(self, workers: int | None = None) -> None:
         self.workers = max(1, workers or os.cpu_count() or 1)
 
-    def run(self, ctx: BatchContext, chunks: Sequence[Sequence[int]]) -> Iterator[ChunkResult]:
+    def run(self, ctx: Any, chunks: Sequence[Sequence[int]], task: Task = run_chunk) -> Iterator[Any]:
         if not chunks:
             return
         n = min(self.workers, len(chunks))
-        pool = ProcessPoolExecutor(max_workers=n, mp_context=_mp_context(), initializer=init_worker,
-                                   initargs=(ctx, os.getpid()))
+        pool = ProcessPoolExecutor(max_workers=n, mp_context=_mp_context(), initializer=init_pool_worker,
+                                   initargs=(ctx, task, os.getpid()))
         try:
-            futures = [pool.submit(run_chunk_in_worker, tuple(orders)) for orders in chunks]
+            futures = [pool.submit(run_in_pool_worker, tuple(orders)) for orders in chunks]
             # as_completed keeps its own set and drops each future once yielded; dropping our list too means a
             # chunk's tables are freed once stored (keeping every future held every result: ~2 GB for Table 3)
             completed = as_completed(futures)
@@ -88,7 +97,7 @@ class DaskExecutor:
         self.address = address
         self.workers = max(1, workers or os.cpu_count() or 1)
 
-    def run(self, ctx: BatchContext, chunks: Sequence[Sequence[int]]) -> Iterator[ChunkResult]:
+    def run(self, ctx: Any, chunks: Sequence[Sequence[int]], task: Task = run_chunk) -> Iterator[Any]:
         if not chunks:
             return
         try:
@@ -107,7 +116,7 @@ class DaskExecutor:
             client = Client(cluster)
         try:
             ctx_future = client.scatter(ctx, broadcast=True, hash=False)
-            futures = [client.submit(run_chunk_remote, ctx_future, tuple(orders), pure=False) for orders in chunks]
+            futures = [client.submit(task, ctx_future, tuple(orders), pure=False) for orders in chunks]
             for fut in dask_completed(futures):
                 result = fut.result()
                 fut.release()
@@ -119,6 +128,33 @@ class DaskExecutor:
                 cluster.close()
 
 
+# ------------------------------------------------------------------------------------------------ pool workers
+_POOL_WORK: tuple[Any, Task] | None = None
+
+
+def init_pool_worker(ctx: Any, task: Task, driver_pid: int | None = None) -> None:
+    """Process-pool initializer: keep the context and the task for every chunk of this worker.
+
+    Ctrl-C and SIGTERM are left to the driver (it stops the pool and keeps what is stored); a worker ignores both so
+    that a chunk in progress finishes instead of breaking the pool. ``driver_pid``: the process that started the
+    pool; a watchdog thread ends this worker if it disappears (killed with SIGKILL, say), so no worker outlives it.
+    """
+    global _POOL_WORK
+    _POOL_WORK = (ctx, task)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    if driver_pid is not None:
+        watch_parent(driver_pid)
+
+
+def run_in_pool_worker(orders: Sequence[int]) -> Any:
+    """Run a chunk with the context and task set by :func:`init_pool_worker`."""
+    if _POOL_WORK is None:  # pragma: no cover - a pool always has its initializer
+        raise RuntimeError("the worker has no batch context (init_pool_worker was not called)")
+    ctx, task = _POOL_WORK
+    return task(ctx, orders)
+
+
 def _mp_context() -> multiprocessing.context.BaseContext:
     if "forkserver" in multiprocessing.get_all_start_methods():
         mp = multiprocessing.get_context("forkserver")
@@ -128,7 +164,7 @@ def _mp_context() -> multiprocessing.context.BaseContext:
 
 
 #: Modules the forkserver imports once, before forking workers.
-PRELOAD = ("fleetsim.batch.worker", "fleetsim.sim.scenario")
+PRELOAD = ("fleetsim.batch.worker", "fleetsim.sim.scenario", "fleetsim.batch.kinds.sizing")
 
 
 def make_executor(name: str, *, workers: int | None = None, scheduler: str | None = None) -> Executor:

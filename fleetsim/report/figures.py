@@ -24,6 +24,7 @@ from fleetsim.report.fig_energy import energy_factors, energy_table, fig_energy
 from fleetsim.report.fig_seasons import fig_distribution, fig_spring_by_date, fig_time_split
 from fleetsim.report.fig_sweeps import fig_factorial_gains, fig_factorial_panels, fig_sweep
 from fleetsim.report.results import NotFleetResults, ReportError, Results, load_results
+from fleetsim.report.sizing import is_sizing_results, make_sizing_report
 from fleetsim.report.style import DPI, file_stem, path_label, value_label
 
 __all__ = [
@@ -77,8 +78,8 @@ def make_report(out_dir: Path, *, formats: Sequence[str] = ("png",),
 
     Returns
     -------
-    The written files; empty (with a log message) for a series-hybrid results folder, whose figures are drawn by
-    that experiment itself.
+    The written files. A series-hybrid sizing results folder gets its own figures
+    (fleetsim.report.sizing.make_sizing_report).
 
     Raises
     ------
@@ -89,6 +90,8 @@ def make_report(out_dir: Path, *, formats: Sequence[str] = ("png",),
     try:
         res = load_results(Path(out_dir))
     except NotFleetResults as exc:
+        if is_sizing_results(Path(out_dir)):
+            return make_sizing_report(Path(out_dir), formats=formats, progress=progress)
         log.info("skipping %s", exc)
         return []
     figdir = Path(out_dir) / "figures"

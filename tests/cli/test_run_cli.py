@@ -90,20 +90,27 @@ def test_resume_of_a_changed_experiment_exits_2(tmp_path: Path, weather: Path, c
     assert main(["run", str(exp), "--out", str(out), "--no-resume", "--executor", "serial", "--quiet", "--no-figures"]) == 0
 
 
-def test_a_sizing_experiment_goes_to_the_series_hybrid_module(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+def test_a_sizing_experiment_runs_through_the_same_batch(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    import fleetsim.powertrain.series_hybrid.experiment as sizing
+    import json
 
-    calls = []
+    from fleetsim.powertrain.series_hybrid.duty_cycle import generate_vineyard_day, write_duty_cycle_csv
+    from fleetsim.powertrain.series_hybrid.model import DutyCycle, load_parameters
 
-    def fake(path, out_dir=None, *, workers=None, progress=True):  # type: ignore[no-untyped-def]
-        calls.append((Path(path), out_dir, workers, progress))
-        return {"optimum": {"j_total_eur": 1234.5}}
-
-    monkeypatch.setattr(sizing, "run_sizing_experiment", fake)
+    day = generate_vineyard_day(3, load_parameters())
+    n = 120
+    csv = write_duty_cycle_csv(DutyCycle(day.time_s[:n], day.speed_m_s[:n], day.traction_kw[:n], day.pto_kw[:n],
+                                         day.hydraulic_kw[:n], day.operation[:n], day.dt_s), tmp_path / "cycle.csv")
     exp = tmp_path / "sizing.yaml"
-    exp.write_text("name: sizing\nkind: series_hybrid_sizing\n", encoding="utf-8")
-    assert main(["run", str(exp), "--out", str(tmp_path / "o"), "--workers", "2"]) == 0
-    assert calls == [(exp, tmp_path / "o", 2, True)]
-    assert '"j_total_eur": 1234.5' in capsys.readouterr().out
+    exp.write_text(f"name: sizing\nkind: series_hybrid_sizing\nduty_cycle_csv: {csv}\nsoc_step: 0.05\n"
+                   "grid: {ice_kw: [50, 55], generator_kw: [50], battery_kwh: [20], gear_ratio: [0.25]}\n",
+                   encoding="utf-8")
+    out = tmp_path / "o"
+    assert main(["run", str(exp), "--out", str(out), "--workers", "2"]) == 0
+    printed = capsys.readouterr().out
+    summary = json.loads(printed[: printed.rindex("}") + 1])  # the summary, then the figures line
+    assert summary == json.loads((out / "summary.json").read_text()) and summary["n_configurations"] == 2
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["kind"] == "series_hybrid_sizing" and manifest["workers"] == 2
+    assert (out / "figures" / "j_by_configuration.png").is_file()

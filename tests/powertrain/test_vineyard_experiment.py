@@ -1,4 +1,5 @@
-"""The sizing experiment: schema errors, outputs (SPEC §13.1), determinism, atomic writing."""
+"""The sizing experiment (``kind: series_hybrid_sizing`` through fleetsim.batch): schema errors, outputs (SPEC §13.1),
+determinism, atomic writing, its figures (fleetsim.report)."""
 
 from __future__ import annotations
 
@@ -8,12 +9,13 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from fleetsim.batch import plan_batch, run_batch
+from fleetsim.batch.kinds import sizing as sizing_kind
 from fleetsim.exceptions import ConfigError
 from fleetsim.paths import EXPERIMENTS_DIR
-from fleetsim.powertrain.series_hybrid import figures
 from fleetsim.powertrain.series_hybrid.duty_cycle import generate_vineyard_day, write_duty_cycle_csv
-from fleetsim.powertrain.series_hybrid.experiment import load_sizing_experiment, run_sizing_experiment
 from fleetsim.powertrain.series_hybrid.model import DutyCycle, load_parameters
+from fleetsim.report import make_report
 
 CONFIG_COLUMNS = [
     "ice_kw", "generator_kw", "battery_kwh", "gear_ratio", "feasible", "infeasible_reason", "volume_m3",
@@ -33,6 +35,11 @@ def cycle_csv(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return write_duty_cycle_csv(short, tmp_path_factory.mktemp("cycle") / "short.csv")
 
 
+def run_sizing_experiment(path: Path, out: Path, *, workers: int) -> dict:
+    """Plan and run a sizing experiment as ``fleetsim run`` does; returns its summary."""
+    return run_batch(plan_batch(path, out=out), workers=workers).summary
+
+
 def write_yaml(tmp_path: Path, text: str) -> Path:
     path = tmp_path / "exp.yaml"
     path.write_text(text, encoding="utf-8")
@@ -50,17 +57,19 @@ sweep: {{soc_step: 0.05, parameters: {{battery_cost_eur_per_kwh: [100, 250]}}}}
 
 
 def test_bundled_experiment_validates() -> None:
-    exp = load_sizing_experiment(EXPERIMENTS_DIR / "series_hybrid_vineyard.yaml")
-    assert exp.grid.size == 648 and exp.spec.soc_step == 0.01
+    exp = plan_batch(EXPERIMENTS_DIR / "series_hybrid_vineyard.yaml")
+    assert exp.kind == "series_hybrid_sizing" and exp.grid.size == 648 and exp.spec.soc_step == 0.01
     # the generated day of SPEC §12.4: 20 s + operations + 2-min rests ≈ 7.9 h
     assert 7.8 * 3600 <= len(exp.cycle.time_s) <= 8.0 * 3600
 
 
 def test_outputs_and_determinism(tmp_path: Path, cycle_csv: Path) -> None:
     path = write_yaml(tmp_path, SMALL.format(csv=cycle_csv))
-    s1 = run_sizing_experiment(path, tmp_path / "a", workers=1, progress=False)
-    run_sizing_experiment(path, tmp_path / "b", workers=2, progress=False)
+    s1 = run_sizing_experiment(path, tmp_path / "a", workers=1)
+    run_sizing_experiment(path, tmp_path / "b", workers=2)
     out = tmp_path / "a"
+    assert json.loads((out / "manifest.json").read_text())["kind"] == "series_hybrid_sizing"
+    assert len(make_report(out)) == 3
     conf = pd.read_parquet(out / "configurations.parquet")
     assert list(conf.columns[: len(CONFIG_COLUMNS)]) == CONFIG_COLUMNS and len(conf) == 2
     summary = json.loads((out / "summary.json").read_text())
@@ -96,7 +105,7 @@ def test_bad_input_names_file_and_field_and_writes_nothing(tmp_path: Path, text:
     path = write_yaml(tmp_path, text)
     out = tmp_path / "out"
     with pytest.raises(ConfigError) as err:
-        run_sizing_experiment(path, out, workers=1, progress=False)
+        run_sizing_experiment(path, out, workers=1)
     assert str(path) in str(err.value) and f"'{field}" in str(err.value)
     assert not out.exists()
 
@@ -107,7 +116,7 @@ def test_nothing_half_written_on_error(tmp_path: Path, cycle_csv: Path, monkeypa
     def boom(*args: object, **kwargs: object) -> None:
         raise RuntimeError("figure failed")
 
-    monkeypatch.setattr(figures, "plot_configurations", boom)
+    monkeypatch.setattr(sizing_kind, "trajectory_frame", boom)  # the last table but one is written
     with pytest.raises(RuntimeError):
-        run_sizing_experiment(path, tmp_path / "out", workers=1, progress=False)
+        run_sizing_experiment(path, tmp_path / "out", workers=1)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["exp.yaml"]

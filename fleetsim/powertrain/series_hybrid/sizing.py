@@ -337,16 +337,22 @@ def run_sweep(
         p = dataclasses.replace(params, **{name: value})
         reuse = base.controls if base is not None and name in DP_INDEPENDENT_FIELDS else None
         result = run_sizing(cycle, p, grid, soc_step, workers=workers, reuse=reuse)
-        refs = reference_rows(p)
-        opt = result.optimum
-        row: dict[str, Any] = {"parameter": name, "value": value}
-        for key in ("ice_kw", "generator_kw", "battery_kwh", "gear_ratio", "j_total_eur", "co2_t_lifetime",
-                    "fuel_l_per_day", "grid_kwh_per_day"):  # fmt: skip
-            row[f"hybrid_{key}"] = opt[key] if opt else math.nan
-        for ref_name, ref in refs.items():
-            row[f"{ref_name}_j_total_eur"] = ref["j_total_eur"]
-            row[f"{ref_name}_co2_t_lifetime"] = ref["co2_t_lifetime"]
-        candidates = {"hybrid": row["hybrid_j_total_eur"], **{k: v["j_total_eur"] for k, v in refs.items()}}
-        row["best"] = min(candidates, key=lambda k: candidates[k] if math.isfinite(candidates[k]) else math.inf)
-        rows.append(row)
+        rows.append(sweep_row(name, value, result, p))
     return rows
+
+
+def sweep_row(name: str, value: float, result: SizingResult, params: SeriesHybridParameters) -> dict[str, Any]:
+    """One row of ``sweep.parquet``: the point, the hybrid optimum (sizes, J, CO₂), the traditional and electric
+    J and CO₂ under ``params`` (the point's parameters), and ``best`` (the architecture of least J_total)."""
+    refs = reference_rows(params)
+    opt = result.optimum
+    row: dict[str, Any] = {"parameter": name, "value": value}
+    for key in ("ice_kw", "generator_kw", "battery_kwh", "gear_ratio", "j_total_eur", "co2_t_lifetime",
+                "fuel_l_per_day", "grid_kwh_per_day"):  # fmt: skip
+        row[f"hybrid_{key}"] = opt[key] if opt else math.nan
+    for ref_name, ref in refs.items():
+        row[f"{ref_name}_j_total_eur"] = ref["j_total_eur"]
+        row[f"{ref_name}_co2_t_lifetime"] = ref["co2_t_lifetime"]
+    candidates = {"hybrid": row["hybrid_j_total_eur"], **{k: v["j_total_eur"] for k, v in refs.items()}}
+    row["best"] = min(candidates, key=lambda k: candidates[k] if math.isfinite(candidates[k]) else math.inf)
+    return row

@@ -1,7 +1,14 @@
-"""Figures of the series-hybrid sizing experiment (matplotlib, Agg backend; read only stored tables)."""
+"""Figures of a series-hybrid sizing results folder (``kind: series_hybrid_sizing``; matplotlib, Agg backend).
+
+:func:`make_sizing_report` reads only what the run stored — ``configurations.parquet``, ``summary.json`` (the
+optimum and the traditional and electric references), ``trajectory.parquet`` and ``sweep.parquet`` — and draws
+``j_by_configuration``, ``optimum_trajectory`` and ``sweep`` into ``<out_dir>/figures/``.
+"""
 
 from __future__ import annotations
 
+import json
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -114,3 +121,45 @@ def plot_sweep(sweep: pd.DataFrame, path: Path) -> Path:
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def optimum_title(summary: dict[str, Any]) -> str:
+    """The optimum's sizes in one line (the trajectory figure's title); empty without an optimum."""
+    o = summary.get("optimum")
+    if not o:
+        return ""
+    return (f"optimum: ICE {o['ice_kw']:g} kW, GEN {o['generator_kw']:g} kW, battery {o['battery_kwh']:g} kWh, "
+            f"G {o['gear_ratio']:g}")  # fmt: skip
+
+
+def is_sizing_results(out_dir: Path) -> bool:
+    """A sizing results folder: ``configurations.parquet`` and ``summary.json``."""
+    return (Path(out_dir) / "configurations.parquet").is_file() and (Path(out_dir) / "summary.json").is_file()
+
+
+def make_sizing_report(out_dir: Path, *, formats: Sequence[str] = ("png",),
+                       progress: Callable[[str], None] | None = None) -> list[Path]:  # fmt: skip
+    """Draw the figures of a sizing results folder into ``<out_dir>/figures/``; returns the written files."""
+    out_dir = Path(out_dir)
+    summary = json.loads((out_dir / "summary.json").read_text(encoding="utf-8"))
+    refs = {name: summary[name] for name in ("traditional", "electric") if summary.get(name)}
+    figdir = out_dir / "figures"
+    figdir.mkdir(parents=True, exist_ok=True)
+    if progress is not None:
+        progress(f"drawing figures into {figdir} …")
+    drawings: list[tuple[str, Callable[[Path], Path]]] = []
+    conf = pd.read_parquet(out_dir / "configurations.parquet")
+    drawings.append(("j_by_configuration", lambda p: plot_configurations(conf, refs, p)))
+    if (out_dir / "trajectory.parquet").is_file():
+        traj = pd.read_parquet(out_dir / "trajectory.parquet")
+        drawings.append(("optimum_trajectory", lambda p: plot_trajectory(traj, p, title=optimum_title(summary))))
+    if (out_dir / "sweep.parquet").is_file():
+        sweep = pd.read_parquet(out_dir / "sweep.parquet")
+        drawings.append(("sweep", lambda p: plot_sweep(sweep, p)))
+    written = []
+    for stem, draw in drawings:
+        for fmt in formats:
+            written.append(draw(figdir / f"{stem}.{fmt}"))
+        if progress is not None:
+            progress(f"drew {stem}")
+    return written

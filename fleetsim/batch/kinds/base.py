@@ -1,0 +1,62 @@
+"""The interface of an experiment kind (see fleetsim.batch.kinds)."""
+
+from __future__ import annotations
+
+import datetime as dt
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Protocol
+
+from fleetsim.batch.executors import Executor, Task
+
+
+@dataclass(frozen=True)
+class PlanOptions:
+    """Options of the command line / API that replace the file's (``None``: the file's)."""
+
+    out: str | Path | None = None
+    weather: str | Path | None = None
+    seasons: str | int | None = None
+    resume: bool = True
+    force: bool = False
+
+
+class Session(Protocol):
+    """One run of a plan: the work units and what to do with each finished chunk."""
+
+    context: Any
+    task: Task
+    #: work units of the whole experiment, and those already stored before this run (resume)
+    n_total: int
+    n_done: int
+    #: the progress bar's unit and label
+    unit: str
+    label: str | None
+    #: False: an interrupted run keeps nothing (the kind writes its folder at the end), so the interrupt goes on up
+    resumable: bool
+
+    def chunks(self, workers: int) -> list[tuple[int, ...]]:
+        """The pending units in chunks for ``workers`` processes."""
+        ...
+
+    def add(self, result: Any) -> None:
+        """Keep a finished chunk (``result.orders``: its unit numbers)."""
+        ...
+
+    def finish(self, ex: Executor, started: dt.datetime, t0: float, status: str, n_run: int) -> Any:
+        """Write the tables and the manifest; return the kind's outcome (``status`` 'complete' or 'interrupted')."""
+        ...
+
+    def close(self) -> None:
+        """Release what ``open`` took (a store's lock)."""
+        ...
+
+
+@dataclass(frozen=True)
+class ExperimentKind:
+    """A kind of experiment: its name (the file's ``kind``), its planner and its session."""
+
+    name: str
+    plan: Callable[[Path, Any, PlanOptions], Any]
+    open: Callable[[Any], Session]
