@@ -34,6 +34,9 @@ from fleetsim.powertrain.series_hybrid.model import SeriesHybridConfig
 
 log = logging.getLogger(__name__)
 
+__all__ = ["TARGETS", "bench_base_case", "bench_dp", "bench_sizing", "bench_table3", "format_figures", "peak_rss_mb",
+           "raw_simpy_timeouts_per_s", "run_all"]
+
 #: The SPEC §15 targets (2 cores; the scenario-year ones in SimPy-timeout equivalents), printed beside the figures;
 #: a key "name[part]" sets the target of one part of a figure (the diesel systems' scenario-years).
 TARGETS = {
