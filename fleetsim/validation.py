@@ -57,13 +57,15 @@ def _value_at(data: Any, loc: tuple[Any, ...]) -> Any:
     return cur
 
 
-def _user_loc(loc: tuple[Any, ...], data: Any) -> tuple[Any, ...]:
+def _user_loc(loc: tuple[Any, ...], data: Any, top_kind: str | None = None) -> tuple[Any, ...]:
     """Drop the tags pydantic inserts for tagged unions (``energy_supply.conductive.chargers`` → the data has no key
-    'conductive', its ``kind`` is 'conductive'), so the path is the one the user wrote."""
+    'conductive', its ``kind`` is 'conductive'), so the path is the one the user wrote. At the top level a mapping
+    without ``kind`` carries the tag ``top_kind`` (an experiment file: ``fleet``, the union's default)."""
     clean: list[Any] = []
     cur = data
-    for part in loc:
-        if isinstance(cur, dict) and isinstance(part, str) and part not in cur and cur.get("kind") == part:
+    for i, part in enumerate(loc):
+        default = top_kind if i == 0 else None
+        if isinstance(cur, dict) and isinstance(part, str) and part not in cur and cur.get("kind", default) == part:
             continue
         clean.append(part)
         if isinstance(cur, dict):
@@ -75,15 +77,19 @@ def _user_loc(loc: tuple[Any, ...], data: Any) -> tuple[Any, ...]:
     return tuple(clean)
 
 
-def config_error_from(exc: ValidationError, file: Any, data: Any, prefix: str = "") -> ConfigError:
-    """The first error of a pydantic ValidationError as a :class:`ConfigError`."""
+def config_error_from(
+    exc: ValidationError, file: Any, data: Any, prefix: str = "", *, top_kind: str | None = None
+) -> ConfigError:
+    """The first error of a pydantic ValidationError as a :class:`ConfigError` (``top_kind``: see :func:`validate`)."""
     err = exc.errors(include_url=False)[0]
     raw_loc = tuple(err.get("loc", ()))
-    loc = _user_loc(raw_loc, data)
+    loc = _user_loc(raw_loc, data, top_kind)
+    kind = err["type"]
+    if kind == "union_tag_invalid" and str((err.get("ctx") or {}).get("discriminator", "")).endswith("()"):
+        loc = (*loc, "kind")  # a callable discriminator (an experiment's kind) reads the mapping's 'kind'
     path = field_path(loc, data)
     if prefix:
         path = f"{prefix}.{path}" if path != "(top level)" else prefix
-    kind = err["type"]
     if kind == "missing":
         return ConfigError(file, path, None, "a required field is missing")
     if kind == "extra_forbidden":
@@ -111,11 +117,9 @@ _PLAIN = (
     ("Input should be a valid integer, got a number with a fractional part", "must be a whole number"),
     ("Input should be a valid integer", "must be a whole number (not true/false, not text)"),
     ("Input should be a valid number", "must be a number (not true/false, not text)"),
-    ("Input should be a finite number", "must be a finite number"),
     ("Input should be a valid boolean", "must be true or false"),
     ("Input should be a valid string", "must be a text"),
     ("Input should be a valid dictionary or instance of", "must be a section of keys like"),
-    ("Input should be a valid dictionary", "must be a section of keys"),
     ("Input should be a valid list", "must be a list"),
     ("Input should be a valid tuple", "must be a list"),
     ("Input should be ", "must be "),
@@ -126,9 +130,10 @@ _PLAIN = (
 
 def plain_message(msg: str, value: Any = None) -> str:
     """A pydantic message in the project's words (the field and value are shown beside it)."""
-    tag = re.match(r"Input tag '(.*)' found using '(\w+)' does not match any of the expected tags: (.*)$", msg)
-    if tag:
-        return f"{tag.group(2)} '{tag.group(1)}' is not one of {tag.group(3)}"
+    tag = re.match(r"Input tag '(.*)' found using ('\w+'|\w+\(\)) does not match any of the expected tags: (.*)$", msg)
+    if tag:  # a callable discriminator (an experiment's kind) reads the field 'kind' too
+        field = tag.group(2).strip("'") if tag.group(2).startswith("'") else "kind"
+        return f"{field} '{tag.group(1)}' is not one of {tag.group(3)}"
     for jargon, plain in _PLAIN:
         msg = msg.replace(jargon, plain)
     if isinstance(value, bool) and ("whole number" in msg or "a number" in msg):
@@ -136,9 +141,13 @@ def plain_message(msg: str, value: Any = None) -> str:
     return msg
 
 
-def validate(model: type[M], data: Any, file: Any, prefix: str = "") -> M:
-    """Validate ``data`` against ``model``, turning the first pydantic error into a :class:`ConfigError`."""
+def validate(model: type[M], data: Any, file: Any, prefix: str = "", *, top_kind: str | None = None) -> M:
+    """Validate ``data`` against ``model``, turning the first pydantic error into a :class:`ConfigError`.
+
+    ``prefix`` is put before every field path; ``top_kind`` is the tag a top-level mapping without ``kind`` has
+    when ``model`` is a union tagged by ``kind`` with a default.
+    """
     try:
         return TypeAdapter(model).validate_python(data)
     except ValidationError as exc:
-        raise config_error_from(exc, file, data, prefix) from None
+        raise config_error_from(exc, file, data, prefix, top_kind=top_kind) from None

@@ -37,7 +37,8 @@ from fleetsim._version import __version__
 from fleetsim.batch.executors import Executor, Task
 from fleetsim.batch.kinds.base import ExperimentKind, PlanOptions
 from fleetsim.batch.outdir import check_out_dir, is_results_folder
-from fleetsim.config.load import read_yaml, shown_value
+from fleetsim.config.load import read_yaml
+from fleetsim.validation import shown_value
 from fleetsim.config.sizing import SizingExperimentSpec
 from fleetsim.exceptions import ConfigError
 from fleetsim.paths import REPO_ROOT
