@@ -149,3 +149,41 @@ def test_an_unknown_kind_is_named_without_jargon(tmp_path, capsys):
     err = run_bad(tmp_path, capsys, lambda e: e["systems"][0].update(energy_supply={"kind": "conductiv"}))
     assert "systems[0].energy_supply" in err and "kind 'conductiv' is not one of" in err and "'conductive'" in err
     assert "discriminator" not in err and "Input tag" not in err
+
+
+# ------------------------------------------------------------------------------------------------ experiment kinds
+def test_an_unknown_kind_names_the_field_and_the_kinds(tmp_path, capsys):
+    err = run_bad(tmp_path, capsys, lambda e: e.update(kind="fleat"))
+    assert "field 'kind' = 'fleat'" in err and "'fleet'" in err and "'series_hybrid_sizing'" in err
+
+
+def test_a_file_without_kind_is_a_fleet_experiment_and_a_sizing_file_is_its_kind():
+    from fleetsim.config.experiment import ExperimentSpec, load_experiment_spec
+    from fleetsim.config.sizing import SizingExperimentSpec
+
+    assert "kind" not in BASE
+    spec, _ = load_experiment_spec(EXPERIMENTS_DIR / "uppsala_base.yaml")
+    assert isinstance(spec, ExperimentSpec) and spec.kind == "fleet"
+    spec, _ = load_experiment_spec(EXPERIMENTS_DIR / "series_hybrid_vineyard.yaml")
+    assert isinstance(spec, SizingExperimentSpec) and spec.grid.gear_ratio == [0.2, 0.25, 0.3]
+
+
+@pytest.mark.parametrize(
+    ("text", "field", "value"),
+    [
+        ("name: x\nfarm: f.yaml\n", "systems", "None"),  # no kind: checked as a fleet file
+        ("kind: series_hybrid_sizing\nname: x\nfarm: f.yaml\n", "farm", "'f.yaml'"),
+        ("kind: series_hybrid_sizing\nname: x\nsweep: {soc_step: 0.3, parameters: {fuel_cost_eur_per_l: [1]}}\n",
+         "sweep.soc_step", "0.3"),
+        ("kind: series_hybrid_sizing\nname: x\nsweep: {parameters: {fuel_cost_eur_per_l: []}}\n",
+         "sweep.parameters", None),
+    ],
+)
+def test_errors_of_each_kind_name_their_field(tmp_path, capsys, text, field, value):
+    path = tmp_path / "exp.yaml"
+    path.write_text(text, encoding="utf-8")
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out), "--quiet", "--no-figures"]) == 2
+    err = capsys.readouterr().err
+    assert f"field '{field}'" in err and (value is None or f"= {value}" in err), err
+    assert not out.exists()
