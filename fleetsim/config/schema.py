@@ -7,11 +7,11 @@ Defaults mirror SPEC §3–§10 (the study's values) and are listed in ``docs/co
 from __future__ import annotations
 
 import re
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-from fleetsim.physics.fieldwork import load_physics_defaults
+from fleetsim.refdata.physics_defaults import load_physics_defaults
 
 #: The physical constants of SPEC §5–§8 live in data/physics_defaults.yaml; the schema's defaults come from there.
 _D = load_physics_defaults()
@@ -262,26 +262,40 @@ class VehicleSpec(Spec):
     diesel: DieselTankSpec | None = None
     hybrid: SeriesHybridSpec | None = None
 
+    @model_validator(mode="before")
+    @classmethod
+    def _default_store(cls, data: Any) -> Any:
+        """The powertrain's own store section at its defaults where the input leaves it out (or gives null), so
+        that no validator mutates the frozen model; a section of another powertrain is :meth:`_store`'s to refuse."""
+        if not isinstance(data, dict):
+            return data
+        section = _STORE_SECTION.get(data.get("powertrain", "battery_electric"))  # (an unknown one: Literal error)
+        if section is None or data.get(section[0]) is not None:
+            return data
+        return {**data, section[0]: section[1]()}
+
     @model_validator(mode="after")
     def _store(self) -> VehicleSpec:
         if self.powertrain == "series_hybrid":
             if self.battery is not None or self.diesel is not None:
                 raise ValueError("a series_hybrid vehicle gives its battery and tank under 'hybrid', not 'battery'/'diesel'")
-            if self.hybrid is None:
-                object.__setattr__(self, "hybrid", SeriesHybridSpec())
         elif self.hybrid is not None:
             raise ValueError(f"a {self.powertrain} vehicle has no 'hybrid' section (only powertrain: series_hybrid)")
         if self.powertrain == "battery_electric":
             if self.diesel is not None:
                 raise ValueError("a battery_electric vehicle has no 'diesel' tank")
-            if self.battery is None:
-                object.__setattr__(self, "battery", BatterySpec())
         elif self.powertrain == "diesel":
             if self.battery is not None:
                 raise ValueError("a diesel vehicle has no 'battery'")
-            if self.diesel is None:
-                object.__setattr__(self, "diesel", DieselTankSpec())
         return self
+
+
+#: Per powertrain: the section that holds its store, and that section's spec (its defaults fill a left-out one).
+_STORE_SECTION: dict[str, tuple[str, type[Spec]]] = {
+    "battery_electric": ("battery", BatterySpec),
+    "diesel": ("diesel", DieselTankSpec),
+    "series_hybrid": ("hybrid", SeriesHybridSpec),
+}
 
 
 # --------------------------------------------------------------------------- energy supply
@@ -367,14 +381,31 @@ class MannedSchedule(Spec):
 ScheduleSpec = Annotated[AutonomousSchedule | MannedSchedule, Field(discriminator="kind")]
 
 
+# --------------------------------------------------------------------------- policies
+class ChargingSpec(Spec):
+    """The charging policy: when a vehicle replenishes and how long a session takes (docs/fleet_model.md).
+
+    ``kind`` names a policy of the DES's registry (:mod:`fleetsim.sim.charging`): ``proportional`` — after every
+    field run, a session time in proportion to what it puts back (L2020 Eq. 15); ``full_window`` — after every
+    field run, always the full window's time (the authors' model, system_3990); ``profile`` (the default) — the
+    model option ``recharge`` decides (``proportional`` under ``physical``, ``full_window`` under
+    ``lagnelov2020``; series hybrids charge in proportion under both). A policy with parameters subclasses this
+    spec with its own ``kind`` (``examples/charging_policy.py``).
+    """
+
+    kind: Literal["profile", "proportional", "full_window"] = "profile"
+
+
 class SystemSpec(Spec):
-    """A system: a fleet of vehicles, their energy supply, schedule and dispatch policy."""
+    """A system: a fleet of vehicles, their energy supply, schedule, dispatch and charging policies."""
 
     name: str
     vehicles: VehicleSpec = VehicleSpec()
     energy_supply: EnergySupplySpec
     schedule: ScheduleSpec = AutonomousSchedule(kind="autonomous")
+    #: which field-task a vehicle works next (the DES's dispatch registry, :mod:`fleetsim.sim.dispatch`)
     dispatch: Literal["slot_then_field"] = "slot_then_field"
+    charging: ChargingSpec = ChargingSpec()
 
     @model_validator(mode="after")
     def _compatible(self) -> SystemSpec:
