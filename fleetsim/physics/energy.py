@@ -262,6 +262,13 @@ def field_run_time_h(
     PhysicsError
         when a field power is not positive.
     """
+    if (isinstance(wheel_energy_now_kwh, float) and isinstance(road_wheel_energy_one_way_kwh, float)
+            and isinstance(field_power_kw, float)):
+        # scalars, as the DES asks once per field run: the same IEEE operations without numpy's ~100× call overhead
+        if field_power_kw <= 0:
+            raise PhysicsError(f"field power {field_power_kw} kW: must be > 0")
+        spare_kwh = wheel_energy_now_kwh - 2.0 * road_wheel_energy_one_way_kwh
+        return (spare_kwh if spare_kwh > 0.0 else 0.0) / field_power_kw
     p = np.asarray(field_power_kw, dtype=float)
     if np.any(p <= 0):
         raise PhysicsError(f"field power {np.min(p)} kW: must be > 0")

@@ -1,21 +1,48 @@
 """Dispatch policies: which field-task a vehicle works next (SPEC §3).
 
-The default, :class:`SlotThenField`, is the study's: slot by slot; within a slot, fields in order n; every vehicle
-of the system works the current field-task together. Periods open at their date, or when the previous period's
-last task is done, whichever is later; the first period may open at the first hour workable for its first task.
-Other policies (one vehicle per field, queue-aware dispatch) implement the same small interface:
-``start()``, ``task_for(vehicle)``, ``changed`` (an event that fires whenever the answer may have changed) and
-``finished``.
+A policy satisfies :class:`Dispatch` and is registered under the ``SystemSpec.dispatch`` kind it implements
+(:data:`DISPATCH_POLICIES`, :func:`register_dispatch`); the scenario builds it with :func:`make_dispatch` and the
+tractor only asks it :meth:`Dispatch.next_task` and waits on :attr:`Dispatch.changed`. The study's policy,
+:class:`SlotThenField`: slot by slot; within a slot, fields in order n; every vehicle of the system works the
+current field-task together. Periods open at their date, or when the previous period's last task is done,
+whichever is later; the first period may open at the first hour workable for its first task.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any, Protocol, runtime_checkable
 
 import simpy
 
+from fleetsim.exceptions import ConfigError
 from fleetsim.sim.tasks import FieldTask
+
+
+@runtime_checkable
+class Dispatch(Protocol):
+    """Which field-task a vehicle works next, and the period calendar that opens the tasks."""
+
+    #: an event that fires whenever :meth:`next_task`'s answer may have changed (replaced after each firing)
+    changed: simpy.Event
+    #: True once every period is done: no task will open again
+    finished: bool
+    #: True until the first period opens: a vehicle's wait is then for workable soil (counted in T_D)
+    before_start: bool
+
+    def start(self) -> simpy.Process:
+        """Start the calendar process."""
+        ...
+
+    def next_task(self, vehicle_id: int, now_h: float) -> FieldTask | None:
+        """The field-task vehicle ``vehicle_id`` should work from ``now_h`` [h], or None (nothing open now)."""
+        ...
+
+    def attach(self, tractors: list[Any]) -> None:
+        """The fleet's tractors, once built (a policy that hands running vehicles over needs them)."""
+        ...
 
 
 @dataclass
@@ -32,6 +59,46 @@ class Period:
     tasks_done_h: float | None = None
 
 
+#: Builds a dispatch policy from the env, the periods and whether runs carry over (``field_runs``).
+DispatchFactory = Callable[..., Dispatch]
+
+#: Dispatch policies by the ``SystemSpec.dispatch`` kind.
+DISPATCH_POLICIES: dict[str, DispatchFactory] = {}
+
+
+def register_dispatch(kind: str) -> Callable[[type], type]:
+    """Class decorator: register a dispatch policy (``cls(env, periods, *, carry_over)``) under ``kind``.
+
+    Raises
+    ------
+    ValueError
+        If ``kind`` is already registered (a plug-in never silently replaces a built-in).
+    """
+
+    def register(cls: type) -> type:
+        if kind in DISPATCH_POLICIES:
+            raise ValueError(f"dispatch kind {kind!r} is already registered")
+        DISPATCH_POLICIES[kind] = cls
+        return cls
+
+    return register
+
+
+def make_dispatch(kind: str, env: simpy.Environment, periods: list[Period], *, carry_over: bool = False) -> Dispatch:
+    """The dispatch policy registered under ``kind`` (``SystemSpec.dispatch``).
+
+    Raises
+    ------
+    ConfigError
+        If no policy is registered for the kind (the message lists the known kinds).
+    """
+    factory = DISPATCH_POLICIES.get(kind)
+    if factory is None:
+        raise ConfigError("SystemSpec", "dispatch", kind, f"one of {sorted(DISPATCH_POLICIES)}")
+    return factory(env, periods, carry_over=carry_over)
+
+
+@register_dispatch("slot_then_field")
 class SlotThenField:
     """The study's dispatch: one current field-task for the whole fleet (SPEC §3)."""
 
@@ -49,7 +116,7 @@ class SlotThenField:
         # done go on with the next one; between periods they wait (their run is lost) in ``carried``
         self.carry_over = carry_over
         self.carried: list[object] = []
-        self.tractors: dict[object, object] = {}  # process → Tractor, set by the scenario (carry-over only)
+        self.tractors: dict[object, object] = {}  # process → Tractor (carry-over only; :meth:`attach`)
         if carry_over:
             for p in periods:
                 for t in p.tasks:
@@ -58,8 +125,13 @@ class SlotThenField:
     def start(self) -> simpy.Process:
         return self.env.process(self._calendar())
 
-    def task_for(self, vehicle: int) -> FieldTask | None:
+    def next_task(self, vehicle_id: int, now_h: float) -> FieldTask | None:
+        """Every vehicle works the fleet's current field-task."""
         return self.current
+
+    def attach(self, tractors: list[Any]) -> None:
+        if self.carry_over:
+            self.tractors = {tractor.process: tractor for tractor in tractors}
 
     def _set_current(self, task: FieldTask | None) -> None:
         self.current = task

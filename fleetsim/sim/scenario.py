@@ -21,14 +21,18 @@ from simpy.events import NORMAL
 from fleetsim.config.model import PROFILES, ModelOptions, authors_constants
 from fleetsim.config.schema import FarmSpec, MannedSchedule, SystemSpec
 from fleetsim.exceptions import InvariantError
+from fleetsim.inputs.fieldwork import field_operations
+from fleetsim.inputs.road import road_trips
+from fleetsim.inputs.soil import SPRING_HOURS, SeasonSoil, season_soil
 from fleetsim.physics.battery import capacity_factor, coefficients_for
 from fleetsim.physics.road import authors_road_speed_kmh
 from fleetsim.powertrain import make_powertrain
 from fleetsim.records import RunRecord, TaskRecord, VehicleRecord
-from fleetsim.sim.dispatch import Period, SlotThenField
+from fleetsim.physics.energy import field_run_time_h
+from fleetsim.sim.charging import make_charging_policy
+from fleetsim.sim.dispatch import Period, make_dispatch
 from fleetsim.sim.ledger import STATES, Ledger
-from fleetsim.sim.prepare import SPRING_HOURS, SeasonSoil, field_operations, road_trips, season_soil
-from fleetsim.sim.supply import BatteryExchange, make_supply
+from fleetsim.sim.supplies import SupplyContext, make_supply
 from fleetsim.sim.tasks import FieldTask, TaskDef
 from fleetsim.sim.tractor import MIN_RUN_H, Schedule, Tractor
 from fleetsim.weather.dataset import WeatherSeason
@@ -161,7 +165,7 @@ def run_scenario_year(
     """Simulate ``system`` on ``farm`` through ``season`` and return its records (SPEC §11).
 
     ``soil``: the season's precomputed workability (computed and cached when None); ``draft_factors``: per-operation
-    draft multipliers of a Monte Carlo replicate (:func:`fleetsim.sim.prepare.draft_spread_factors`); ``model``: the
+    draft multipliers of a Monte Carlo replicate (:func:`fleetsim.inputs.fieldwork.draft_spread_factors`); ``model``: the
     model options the DES reads (SPEC §16, :class:`fleetsim.config.model.ModelOptions`; default ``physical``). The
     spec-level options (mass, areas, soil) are expected to be applied to ``farm`` and ``system`` already
     (:func:`fleetsim.config.model.apply_model`).
@@ -195,21 +199,22 @@ def run_scenario_year(
         opens = None if p.opens == "first_workable" else float(season.hour_of_date(p.opens))
         periods.append(Period(p.name, opens, by_period[p.name]))
     carry = model.field_runs == "fixed_carry_over"
-    dispatcher = SlotThenField(env, periods, carry_over=carry)
+    dispatcher = make_dispatch(system.dispatch, env, periods, carry_over=carry)
+    charging = make_charging_policy(system, model)
     # the authors' energy block (battery_run: eq2_window): grid = wheel energy / (η_m η_t η_b η_c), i.e. the
     # battery kWh put back (wheel / η_b) / (η_c η_m η_t)
     grid_multiplier = 1.0
     if battery_run == "eq2_window":
         assert vehicle.battery is not None
         grid_multiplier = 1.0 / (vehicle.battery.motor_efficiency * vehicle.transmission_efficiency)
-    supply = make_supply(env, system.energy_supply, ledger, powertrain, n, full_window=model.recharge == "full_window",
-                         grid_multiplier=grid_multiplier, bes_pool=model.bes_pool)
+    supply = make_supply(system.energy_supply, SupplyContext(env, ledger, powertrain, n, charging=charging,
+                                                             grid_multiplier=grid_multiplier, bes_pool=model.bes_pool))
     schedule = Schedule(system.schedule.hours_per_day if isinstance(system.schedule, MannedSchedule) else None,
                         counter_h=COUNTER_CYCLE_H if model.working_day == "counter_25h" else None)
     ageing = None
     if model.battery_ageing and electric:
         assert authors is not None and vehicle.battery is not None
-        n_batteries = n + (supply.n_station if isinstance(supply, BatteryExchange) else 0)
+        n_batteries = supply.battery_count(n)
         coefficients = coefficients_for(authors["ageing_coefficients"], system.energy_supply.charger_power_kw,
                                         vehicle.battery.rated_kwh, authors["ageing_c_rate_limits"])
         ageing = FleetAgeing(ledger, n_batteries, model.battery_cycles_at_start, coefficients)
@@ -220,21 +225,17 @@ def run_scenario_year(
         ledger.set_state(v, "idle", 0.0)
     tractors = [
         Tractor(v, env, powertrain=powertrain, dispatcher=dispatcher, supply=supply, ledger=ledger, trips=trips,
-                schedule=schedule, carry_over=carry, run_fraction=run_fraction, ageing=ageing)
+                schedule=schedule, charging=charging, carry_over=carry, run_fraction=run_fraction, ageing=ageing)
         for v in range(n)
     ]
-    if carry:
-        dispatcher.tractors = {tr.process: tr for tr in tractors}
-    if isinstance(supply, BatteryExchange):
-        for tr in tractors:
-            tr.battery = supply.vehicle_battery(tr.id)
+    dispatcher.attach(tractors)
+    for tr in tractors:
+        supply.attach(tr)
     dispatcher.start()
     stop = env.all_of([tr.process for tr in tractors]) | env.timeout(end_h)
     env.run(until=stop)
     stop_h = min(env.now, end_h)
-    close_supply = getattr(supply, "close", None)
-    if close_supply is not None:
-        close_supply(stop_h)
+    supply.close(stop_h)
     ledger.close(stop_h)
     for tr in tractors:
         tr.close(stop_h)
@@ -260,7 +261,7 @@ def unreachable_task(farm: FarmSpec, system: SystemSpec, model: ModelOptions | N
     for d in task_definitions(farm, model.period_end_task):
         capacity = powertrain.wheel_capacity_kwh(full, d.operation)
         trip = trips[d.field_n]
-        if (capacity - 2.0 * trip.wheel_energy_kwh) / ops[d.operation].field_power_kw <= MIN_RUN_H:
+        if field_run_time_h(capacity, trip.wheel_energy_kwh, ops[d.operation].field_power_kw) <= MIN_RUN_H:
             return (f"a full store gives {capacity:.3f} kWh at the wheels, the round trip to field {d.field_n} "
                     f"({trip.distance_km:g} km) alone takes {2 * trip.wheel_energy_kwh:.3f} kWh: no field run is possible")
     return None

@@ -71,3 +71,12 @@ def state_log(result, vehicle: int = 0) -> list[tuple[str, float, float]]:
     s = result.states
     sel = s["vehicle"] == vehicle
     return [(str(st), float(a), float(b)) for st, a, b in zip(s["state"][sel], s["start_h"][sel], s["end_h"][sel])]
+
+
+def same_record(a, b) -> bool:
+    """Two output records hold the same values, bit for bit (NaN equal to NaN)."""
+    import dataclasses
+
+    left, right = dataclasses.asdict(a), dataclasses.asdict(b)
+    return left.keys() == right.keys() and all(
+        left[k] == right[k] or (left[k] != left[k] and right[k] != right[k]) for k in left)

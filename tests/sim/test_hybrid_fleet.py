@@ -11,12 +11,13 @@ from __future__ import annotations
 import pytest
 
 from fleetsim.exceptions import InvariantError
-from fleetsim.physics.fieldwork import field_operation, load_implements
+from fleetsim.physics.fieldwork import field_operation
 from fleetsim.physics.road import road_trip
 from fleetsim.paths import DATA_DIR
 from fleetsim.powertrain.series_hybrid import fleet
 from fleetsim.powertrain.series_hybrid.model import default_parameters
-from fleetsim.sim import supply_hybrid
+from fleetsim.refdata.implements import load_implements
+from fleetsim.sim.supplies import SUPPLIES, PumpAndCharger
 from fleetsim.sim.scenario import run_scenario_year
 
 from .conftest import DIESEL, state_log, system, tiny_farm
@@ -134,7 +135,7 @@ def test_hybrids_queue_for_the_pump_never_for_the_charger(fixed_rates, always_wo
     assert res.run["queue_wait_h_mean"] == pytest.approx((0.0 + h) / 2, **APPROX)  # two refuels, one waited
 
 
-class ForgetsFuel(supply_hybrid.PumpAndCharger):
+class ForgetsFuel(PumpAndCharger):
     """Refuels without booking the litres."""
 
     def replenish(self, vehicle):
@@ -143,7 +144,7 @@ class ForgetsFuel(supply_hybrid.PumpAndCharger):
         self.ledger.fuel_refuelled_l = before
 
 
-class ForgetsCharge(supply_hybrid.PumpAndCharger):
+class ForgetsCharge(PumpAndCharger):
     """Charges without booking the energy."""
 
     def replenish(self, vehicle):
@@ -154,7 +155,7 @@ class ForgetsCharge(supply_hybrid.PumpAndCharger):
 
 @pytest.mark.parametrize(("cls", "what"), [(ForgetsFuel, "diesel"), (ForgetsCharge, "battery energy")])
 def test_balance_check_covers_both_stores(monkeypatch, fixed_rates, always_workable, dry_season, cls, what) -> None:
-    monkeypatch.setattr(supply_hybrid, "PumpAndCharger", cls)
+    monkeypatch.setitem(SUPPLIES, "pump_and_charger", cls)
     with pytest.raises(InvariantError, match=f"{what}.*balance broken"):
         run_scenario_year(tiny_farm(fields=((1, 20.0, 1.0),)), system(HYBRID), dry_season, soil=always_workable)
 

@@ -10,7 +10,7 @@ import simpy
 from fleetsim.config.schema import ConductiveChargingSpec
 from fleetsim.powertrain.base import Store
 from fleetsim.sim.ledger import Ledger
-from fleetsim.sim.supply import ConductiveCharging
+from fleetsim.sim.supplies import ConductiveCharging, SupplyContext
 
 
 def erlang_c(c: int, a: float) -> float:
@@ -47,7 +47,7 @@ def test_charger_queue_matches_erlang_c():
     usable = 1e6  # never the limit: each vehicle's need is drawn below
     env = simpy.Environment()
     ledger = Ledger(n)
-    supply = ConductiveCharging(env, spec, ledger, _FullBattery(usable))
+    supply = ConductiveCharging(spec, SupplyContext(env, ledger, _FullBattery(usable), n))
     rng = np.random.default_rng(np.random.SeedSequence(2020))
     kwh_per_h = 1.0 / supply.h_per_kwh
     gaps = rng.exponential(1 / lam, n)
@@ -93,7 +93,7 @@ def test_scheduled_bank_serves_fifo_and_its_check_catches_double_booking():
     import pytest
 
     from fleetsim.exceptions import InvariantError
-    from fleetsim.sim.supply import ScheduledBank
+    from fleetsim.sim.supplies import ScheduledBank
 
     bank = ScheduledBank(2)
     assert [bank.assign(t, h, None) for t, h in ((0.0, 3.0), (1.0, 1.0), (1.5, 1.0), (1.5, 2.0))] == [0.0, 1.0, 2.0, 3.0]

@@ -1,0 +1,51 @@
+"""The supply registry: the energy-supply spec's ``kind`` → the class that simulates it.
+
+A new supply is one module with a class that satisfies :class:`fleetsim.sim.supplies.base.Supply` (most simply a
+:class:`~fleetsim.sim.supplies.base.SupplyBase` subclass) and one line, ``@register_supply("kind")`` on it
+(``examples/supply.py``). The DES only calls :func:`make_supply` and the protocol's methods; it never asks which
+class it holds. The kinds a YAML file may name are those of the schema's ``EnergySupplySpec`` union.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from fleetsim.exceptions import ConfigError
+from fleetsim.sim.supplies.base import Supply, SupplyContext
+
+#: Supply classes by the spec's ``kind``; each is built by its ``from_spec(spec, ctx)``.
+SUPPLIES: dict[str, Any] = {}
+
+
+def register_supply(kind: str) -> Callable[[type], type]:
+    """Class decorator: register a supply class (with ``from_spec(spec, ctx)``) under the spec ``kind``.
+
+    Raises
+    ------
+    ValueError
+        If ``kind`` is already registered (a plug-in never silently replaces a built-in).
+    """
+
+    def register(cls: type) -> type:
+        if kind in SUPPLIES:
+            raise ValueError(f"energy supply kind {kind!r} is already registered")
+        SUPPLIES[kind] = cls
+        return cls
+
+    return register
+
+
+def make_supply(spec: Any, ctx: SupplyContext) -> Supply:
+    """The supply object of an energy-supply spec, built by the class registered for its ``kind``.
+
+    Raises
+    ------
+    ConfigError
+        If no class is registered for the kind (the message lists the known kinds).
+    """
+    kind = getattr(spec, "kind", None)
+    cls = SUPPLIES.get(kind)  # type: ignore[arg-type]
+    if cls is None:
+        raise ConfigError("SystemSpec", "energy_supply.kind", kind, f"one of {sorted(SUPPLIES)}")
+    return cls.from_spec(spec, ctx)
