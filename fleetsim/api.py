@@ -3,14 +3,15 @@
 ::
 
     import fleetsim
+    from fleetsim.report import fig_distribution
 
     exp = fleetsim.load_experiment("experiments/uppsala_base.yaml")
     cc = exp.system("CC")
     more_power = cc.model_copy(update={"energy_supply": cc.energy_supply.model_copy(update={"charger_power_kw": 100})})
     variant = exp.model_copy(update={"name": "cc_100kw", "systems": (more_power,)})
-    res = fleetsim.run(variant, seasons="1961-1965", workers=2)
+    res = fleetsim.run(variant, seasons="1-5", workers=2)
     res.runs, res.vehicles, res.tasks, res.states, res.summary()
-    fleetsim.report.fig_distribution(res).savefig("t_d.png")
+    fig_distribution(res).savefig("t_d.png")
     res = fleetsim.Results.open("results/uppsala_base")       # stored results, without running anything
 
 The command line (``fleetsim run``, ``fleetsim report``) is a shell over the same calls: :func:`run` plans and runs
