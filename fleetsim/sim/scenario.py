@@ -153,6 +153,49 @@ def season_end_h(farm: FarmSpec, season: WeatherSeason) -> float:
     return min(end, farm.season_end_h) if farm.season_end_h is not None else end
 
 
+def field_tasks(env: simpy.Environment, farm: FarmSpec, season: WeatherSeason, soil: SeasonSoil,
+                ops: Mapping[str, Any], model: ModelOptions) -> tuple[list[FieldTask], list[Period]]:
+    """The season's field-tasks in work order and the periods that hold them (SPEC §3); ``ops``: the field operation
+    of each operation name (:func:`fleetsim.inputs.fieldwork.field_operations`)."""
+    tasks: list[FieldTask] = []
+    by_period: dict[str, list[FieldTask]] = {p.name: [] for p in farm.periods}
+    next_hours: dict[str, list[int]] = {}  # per criterion: its next_hour table as a plain list, shared by its tasks
+    for d in task_definitions(farm, model.period_end_task):
+        criterion = str(farm.workability.criterion(d.operation))
+        w = soil.workability[criterion]
+        if criterion not in next_hours:
+            next_hours[criterion] = w.next_hour.tolist()
+        t = FieldTask(env, d, ops[d.operation], w, next_hours[criterion])
+        tasks.append(t)
+        by_period[d.period].append(t)
+    periods = []
+    for p in farm.periods:
+        opens = None if p.opens == "first_workable" else float(season.hour_of_date(p.opens))
+        periods.append(Period(p.name, opens, by_period[p.name]))
+    return tasks, periods
+
+
+def grid_multiplier_of(vehicle, battery_run: str) -> float:
+    """Grid kWh per kWh put into a battery × this [-]: under ``battery_run: eq2_window`` the authors' energy block
+    (system_4725; L2020 Eq. 16), grid = wheel energy / (η_m η_t η_b η_c), i.e. the battery kWh put back
+    (wheel / η_b) / (η_c η_m η_t); 1 otherwise."""
+    if battery_run != "eq2_window":
+        return 1.0
+    assert vehicle.battery is not None
+    return 1.0 / (vehicle.battery.motor_efficiency * vehicle.transmission_efficiency)
+
+
+def fleet_ageing(system: SystemSpec, model: ModelOptions, authors: Mapping[str, Any], ledger: Ledger,
+                 n_batteries: int) -> FleetAgeing:
+    """The batteries' ageing under ``battery_ageing`` (system_5122): the authors' cubic for this charger power and
+    battery, over ``n_batteries`` batteries from ``battery_cycles_at_start``."""
+    battery = system.vehicles.battery
+    assert battery is not None
+    coefficients = coefficients_for(authors["ageing_coefficients"], system.energy_supply.charger_power_kw,
+                                    battery.rated_kwh, authors["ageing_c_rate_limits"])
+    return FleetAgeing(ledger, n_batteries, model.battery_cycles_at_start, coefficients)
+
+
 def run_scenario_year(
     farm: FarmSpec,
     system: SystemSpec,
@@ -183,41 +226,19 @@ def run_scenario_year(
     authors = authors_constants() if model != PHYSICAL else None
     trips = road_trips(farm, vehicle, road_speed_of(model))
 
-    tasks: list[FieldTask] = []
-    periods: list[Period] = []
-    by_period: dict[str, list[FieldTask]] = {p.name: [] for p in farm.periods}
-    next_hours: dict[str, list[int]] = {}  # per criterion: its next_hour table as a plain list, shared by its tasks
-    for d in task_definitions(farm, model.period_end_task):
-        criterion = str(farm.workability.criterion(d.operation))
-        w = soil.workability[criterion]
-        if criterion not in next_hours:
-            next_hours[criterion] = w.next_hour.tolist()
-        t = FieldTask(env, d, ops[d.operation], w, next_hours[criterion])
-        tasks.append(t)
-        by_period[d.period].append(t)
-    for p in farm.periods:
-        opens = None if p.opens == "first_workable" else float(season.hour_of_date(p.opens))
-        periods.append(Period(p.name, opens, by_period[p.name]))
+    tasks, periods = field_tasks(env, farm, season, soil, ops, model)
     carry = model.field_runs == "fixed_carry_over"
     dispatcher = make_dispatch(system.dispatch, env, periods, carry_over=carry)
     charging = make_charging_policy(system, model)
-    # the authors' energy block (battery_run: eq2_window): grid = wheel energy / (η_m η_t η_b η_c), i.e. the
-    # battery kWh put back (wheel / η_b) / (η_c η_m η_t)
-    grid_multiplier = 1.0
-    if battery_run == "eq2_window":
-        assert vehicle.battery is not None
-        grid_multiplier = 1.0 / (vehicle.battery.motor_efficiency * vehicle.transmission_efficiency)
     supply = make_supply(system.energy_supply, SupplyContext(env, ledger, powertrain, n, charging=charging,
-                                                             grid_multiplier=grid_multiplier, bes_pool=model.bes_pool))
+                                                             grid_multiplier=grid_multiplier_of(vehicle, battery_run),
+                                                             bes_pool=model.bes_pool))
     schedule = Schedule(system.schedule.hours_per_day if isinstance(system.schedule, MannedSchedule) else None,
                         counter_h=COUNTER_CYCLE_H if model.working_day == "counter_25h" else None)
     ageing = None
     if model.battery_ageing and electric:
-        assert authors is not None and vehicle.battery is not None
-        n_batteries = supply.battery_count(n)
-        coefficients = coefficients_for(authors["ageing_coefficients"], system.energy_supply.charger_power_kw,
-                                        vehicle.battery.rated_kwh, authors["ageing_c_rate_limits"])
-        ageing = FleetAgeing(ledger, n_batteries, model.battery_cycles_at_start, coefficients)
+        assert authors is not None
+        ageing = fleet_ageing(system, model, authors, ledger, supply.battery_count(n))
     run_fraction = (authors["run_fraction_min"], authors["run_fraction_max"]) if authors is not None else (0.2, 1.0)
 
     end_h = season_end_h(farm, season)
