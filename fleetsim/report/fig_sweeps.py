@@ -59,23 +59,7 @@ def fig_sweep(res: Results, path: str) -> Figure | None:
     for ax, col, name in ((axes[0], "t_d_days", TD), (axes[1], "t_spring_days", TSPRING)):
         marked = False
         for s in swept_systems:
-            stats = sweep_stats(res, s, path, col)
-            if stats.empty:
-                continue
-            # Every value of the path, so that a value where every run failed is a gap in the line.
-            stats = stats.set_index(path).reindex(all_values)
-            x = xs
-            mean, q1, q3 = (stats[c].to_numpy(dtype=float) for c in ("mean", "q1", "q3"))
-            colour = system_colour(res, s)
-            ax.plot(x, mean, marker="o", ms=4, color=colour, label=s)
-            ax.fill_between(x, q1, q3, color=colour, alpha=0.15, linewidth=0)
-            # points over seasons that left work undone: a large open red ring, in the legend
-            rows = sweep_rows(res, s, path)
-            done = rows.assign(c=rows["complete"].astype(float)).groupby(path)["c"].mean().reindex(all_values)
-            open_ = done.to_numpy(dtype=float) < 1.0
-            if open_.any():
-                ax.scatter(x[open_], mean[open_], s=90, facecolors="none", edgecolors="#d62728", linewidths=1.6,
-                           zorder=5, label=None if marked else "not every season finished")
+            if _sweep_line(ax, res, s, path, col, all_values, xs, ring_label=not marked):
                 marked = any_open = True
         for s in res.systems:
             if s in swept_systems:
@@ -110,6 +94,30 @@ def fig_sweep(res: Results, path: str) -> Figure | None:
                      + ("averaged over all their sweep points." if res.mode == "factorial" else "at their base point."))
     note(fig, notes + common_notes(res, used_base=False))
     return fig
+
+
+def _sweep_line(ax: Any, res: Results, system: str, path: str, col: str, all_values: list[Any], xs: np.ndarray, *,
+                ring_label: bool) -> bool:
+    """One system's line of :func:`fig_sweep`: the mean of ``col`` [days] over seasons with its IQR band, and an open
+    red ring where some seasons left work undone (labelled when ``ring_label``). Returns whether it drew a ring."""
+    stats = sweep_stats(res, system, path, col)
+    if stats.empty:
+        return False
+    # Every value of the path, so that a value where every run failed is a gap in the line.
+    stats = stats.set_index(path).reindex(all_values)
+    mean, q1, q3 = (stats[c].to_numpy(dtype=float) for c in ("mean", "q1", "q3"))
+    colour = system_colour(res, system)
+    ax.plot(xs, mean, marker="o", ms=4, color=colour, label=system)
+    ax.fill_between(xs, q1, q3, color=colour, alpha=0.15, linewidth=0)
+    # points over seasons that left work undone: a large open red ring, in the legend
+    rows = sweep_rows(res, system, path)
+    done = rows.assign(c=rows["complete"].astype(float)).groupby(path)["c"].mean().reindex(all_values)
+    open_ = done.to_numpy(dtype=float) < 1.0
+    if not open_.any():
+        return False
+    ax.scatter(xs[open_], mean[open_], s=90, facecolors="none", edgecolors="#d62728", linewidths=1.6,
+               zorder=5, label="not every season finished" if ring_label else None)
+    return True
 
 
 # --------------------------------------------------------------------------- 4. factorial panels
@@ -157,38 +165,13 @@ def fig_factorial_panels(res: Results) -> Figure | None:
     cmap_values = np.linspace(0.15, 0.95, max(len(line_values), 2))
     line_colours = {v: _viridis(c) for v, c in zip(line_values, cmap_values)}
     averaged = sorted({p for s in systems for p in res.applying[s]} - {x_path, col_path, line_path})
-    # Reference systems (the x parameter does not apply, e.g. diesel against charger power): one flat line each, at
-    # the base value of the line parameter when it applies to them, averaged over their other sweep values.
-    ref_levels: dict[str, float] = {}
-    for s in res.systems:
-        if s in systems:
-            continue
-        rows = res.ok[res.ok["system"] == s]
-        if res.applies(s, line_path) and line_path in res.base.get(s, {}):
-            rows = rows[rows[line_path] == res.base[s][line_path]]
-            ref_name = f"{s}, {value_label(line_path, res.base[s][line_path])}"
-        else:
-            ref_name = s
-        if not rows.empty:
-            ref_levels[ref_name] = float(season_means(rows, ["t_d_days"])["t_d_days"].mean())
+    ref_levels = _reference_levels(res, systems, line_path)
     for i, s in enumerate(systems):
         rows_s = ok[(ok["system"] == s) & ok[x_path].notna()]
         for j, cv in enumerate(col_values):
             ax = axes[0, i] if col_path is None else axes[i, j]
             sub = rows_s if col_path is None else rows_s[rows_s[col_path] == cv]
-            for lv in line_values:
-                part = sub[sub[line_path] == lv]
-                if part.empty:
-                    continue
-                per = season_means(part.assign(complete=part["complete"].astype(float)), ["t_d_days", "complete"],
-                                   by=[x_path])
-                # Every x value, so that a point where every run failed is a gap in the line, not bridged.
-                mean = per.groupby(x_path)["t_d_days"].mean().reindex(x_values).to_numpy(dtype=float)
-                ax.plot(xs, mean, marker="o", ms=3, color=line_colours[lv], label=value_label(line_path, lv))
-                open_ = per.groupby(x_path)["complete"].mean().reindex(x_values).to_numpy(dtype=float) < 1.0
-                if open_.any():
-                    ax.scatter(xs[open_], mean[open_], s=40, facecolors="none", edgecolors="#d62728",
-                               linewidths=1.2, zorder=5, label="not every season finished")
+            _panel_lines(ax, sub, x_path, x_values, xs, line_path, line_values, line_colours)
             for k, (r, level) in enumerate(ref_levels.items()):
                 ax.axhline(level, color=REF_GREYS[k % len(REF_GREYS)], linestyle=REF_STYLES[k % len(REF_STYLES)],
                            linewidth=1.1, label=f"{r} (reference)")
@@ -204,13 +187,7 @@ def fig_factorial_panels(res: Results) -> Figure | None:
             if col_path is None or i == n_rows - 1:
                 ax.set_xlabel(path_label(x_path), fontsize=9)
     axes[0, 0].set_ylim(bottom=0)
-    handles, labels = {}, []
-    for ax in axes.flat:
-        for h, lab in zip(*ax.get_legend_handles_labels()):
-            if lab not in handles:
-                handles[lab] = h
-                labels.append(lab)
-    fig.legend([handles[lab] for lab in labels], labels, loc="outside right center", fontsize=8, frameon=False)
+    _merged_legend(fig, axes)
     title = f"{res.experiment}: mean {TD} over seasons across the factorial"
     if averaged:
         title += ("\n(averaged over all values of " + ", ".join(path_parts(p)[1] for p in averaged)
@@ -224,6 +201,55 @@ def fig_factorial_panels(res: Results) -> Figure | None:
                  "lines is what one more of the line parameter buys.")
     note(fig, notes + common_notes(res, used_base=False))
     return fig
+
+
+def _reference_levels(res: Results, systems: list[str], line_path: str) -> dict[str, float]:
+    """Mean T_D [days] of each reference system (one the x parameter does not apply to, e.g. diesel against
+    charger power), drawn as one flat line: at the base value of the line parameter when it applies to it,
+    averaged over its other sweep values. Keyed by the legend name."""
+    levels: dict[str, float] = {}
+    for s in res.systems:
+        if s in systems:
+            continue
+        rows = res.ok[res.ok["system"] == s]
+        if res.applies(s, line_path) and line_path in res.base.get(s, {}):
+            rows = rows[rows[line_path] == res.base[s][line_path]]
+            ref_name = f"{s}, {value_label(line_path, res.base[s][line_path])}"
+        else:
+            ref_name = s
+        if not rows.empty:
+            levels[ref_name] = float(season_means(rows, ["t_d_days"])["t_d_days"].mean())
+    return levels
+
+
+def _panel_lines(ax: Any, sub: pd.DataFrame, x_path: str, x_values: list[Any], xs: np.ndarray, line_path: str,
+                 line_values: list[Any], line_colours: dict[Any, Any]) -> None:
+    """One panel's lines: mean T_D [days] against the x path per value of the line path, an open red circle
+    where not every season finished."""
+    for lv in line_values:
+        part = sub[sub[line_path] == lv]
+        if part.empty:
+            continue
+        per = season_means(part.assign(complete=part["complete"].astype(float)), ["t_d_days", "complete"],
+                           by=[x_path])
+        # Every x value, so that a point where every run failed is a gap in the line, not bridged.
+        mean = per.groupby(x_path)["t_d_days"].mean().reindex(x_values).to_numpy(dtype=float)
+        ax.plot(xs, mean, marker="o", ms=3, color=line_colours[lv], label=value_label(line_path, lv))
+        open_ = per.groupby(x_path)["complete"].mean().reindex(x_values).to_numpy(dtype=float) < 1.0
+        if open_.any():
+            ax.scatter(xs[open_], mean[open_], s=40, facecolors="none", edgecolors="#d62728",
+                       linewidths=1.2, zorder=5, label="not every season finished")
+
+
+def _merged_legend(fig: Figure, axes: np.ndarray) -> None:
+    """One legend for all panels, right of them: every label once, in first-seen order."""
+    handles, labels = {}, []
+    for ax in axes.flat:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in handles:
+                handles[lab] = h
+                labels.append(lab)
+    fig.legend([handles[lab] for lab in labels], labels, loc="outside right center", fontsize=8, frameon=False)
 
 
 def _viridis(x: float) -> tuple[float, float, float, float]:
