@@ -277,6 +277,8 @@ def _amount_scores(
 def _climate(
     params: GeneratorParameters, tab: _Tables, z: np.ndarray, z_heat: float
 ) -> tuple[np.ndarray, np.ndarray, float]:
+    """Monthly temperatures [°C] and K_l [-] (index 0 = January; NaN outside the model's months) and the heat
+    index [-] of one draw: z ~ N(0, I) of the months' joint normal, z_heat of the heat-index residual."""
     c = params.climate
     k = len(c.months)
     x = tab.t_mean + tab.chol @ z
