@@ -12,6 +12,8 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from fleetsim.refdata.physics_defaults import load_physics_defaults
+from fleetsim.refdata.series_hybrid import default_parameters as default_series_hybrid_parameters
+from fleetsim.refdata.series_hybrid import soc_grid_steps
 
 #: The physical constants of SPEC §5–§8 live in data/physics_defaults.yaml; the schema's defaults come from there.
 _D = load_physics_defaults()
@@ -227,19 +229,16 @@ class SeriesHybridSpec(Spec):
 
     @model_validator(mode="after")
     def _window(self) -> SeriesHybridSpec:
-        # the DP's SoC window and grid rules live with the series-hybrid parameters (SPEC §12.2)
-        from fleetsim.powertrain.series_hybrid.dp import dp_settings, soc_grid
-        from fleetsim.powertrain.series_hybrid.model import default_parameters
-
+        # the DP's SoC window and grid rule live with the series-hybrid parameters (SPEC §12.2)
         if self.soc_cd_limit >= self.soc_max:
             raise ValueError(f"soc_cd_limit ({self.soc_cd_limit}) must be below soc_max ({self.soc_max})")
-        settings = dp_settings(default_parameters())
+        params = default_series_hybrid_parameters()
         for name in ("soc_cd_limit", "soc_max"):
-            if not settings.soc_min <= getattr(self, name) <= settings.soc_max:
+            if not params.soc_min <= getattr(self, name) <= params.soc_max:
                 raise ValueError(f"{name} ({getattr(self, name)}) must lie in the DP's SoC window "
-                                 f"[{settings.soc_min:g}, {settings.soc_max:g}]")
+                                 f"[{params.soc_min:g}, {params.soc_max:g}]")
         try:
-            soc_grid(self.soc_step, settings)
+            soc_grid_steps(self.soc_step, params.soc_min, params.soc_max)
         except ValueError as exc:
             raise ValueError(f"soc_step: {exc}") from None
         return self

@@ -12,8 +12,8 @@ DC-bus power balance (all in kW, > 0 means drawn from the battery)::
 where EM_electric is the traction EM's electric power for the wheels (gearbox R ∈ {72, 167}, η 0.95) and the
 PTO (gear 3.6, η 0.98), both driven by the same EM shaft.
 
-This module is the model's one import point; the pieces live in :mod:`.parameters` (the parameter set and its
-reader), :mod:`.model_types` (control set, configuration, duty cycle, outcomes record) and :mod:`.outcomes`
+This module is the model's one import point; the pieces live in :mod:`fleetsim.refdata.series_hybrid` (the parameter
+set and its reader), :mod:`.model_types` (control set, configuration, duty cycle, outcomes record) and :mod:`.outcomes`
 (the genset and :func:`control_outcomes`).
 """
 
@@ -28,7 +28,7 @@ from fleetsim.powertrain.series_hybrid.model_types import (
     SeriesHybridConfig,
 )
 from fleetsim.powertrain.series_hybrid.outcomes import Genset, build_genset, control_outcomes, ice_start_fuel_g
-from fleetsim.powertrain.series_hybrid.parameters import (
+from fleetsim.refdata.series_hybrid import (
     DEFAULT_PARAMETERS_PATH,
     SeriesHybridParameters,
     default_parameters,

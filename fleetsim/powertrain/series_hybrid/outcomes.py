@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from fleetsim.powertrain.series_hybrid import components as comp
 from fleetsim.powertrain.series_hybrid.model_types import ControlOutcomes, DutyCycle, SeriesHybridConfig
-from fleetsim.powertrain.series_hybrid.parameters import SeriesHybridParameters, default_parameters
+from fleetsim.refdata.series_hybrid import SeriesHybridParameters, default_parameters
 from fleetsim.powertrain.series_hybrid.scaling import (
     ScaledEngine,
     ScaledMachine,

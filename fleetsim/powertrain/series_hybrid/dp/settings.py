@@ -11,6 +11,8 @@ from typing import Any
 
 import numpy as np
 
+from fleetsim.refdata.series_hybrid import soc_grid_steps
+
 #: Control order: index c ↔ (u1, u2).
 U1_VALUES: tuple[int, ...] = (1, 2, 3, 4)
 U2_VALUES: tuple[str, ...] = ("road", "work")
@@ -141,14 +143,10 @@ def soc_grid(soc_step: float, settings: DPSettings = DPSettings()) -> np.ndarray
     Raises
     ------
     ValueError
-        If the step is outside [0.001, 0.1] or does not divide the window (0.85 for the defaults).
+        If the step is outside [0.001, 0.1] or does not divide the window (0.85 for the defaults);
+        :func:`fleetsim.refdata.series_hybrid.soc_grid_steps`.
     """
-    span = settings.soc_max - settings.soc_min
-    if not (0.001 - 1e-12 <= soc_step <= 0.1 + 1e-12):
-        raise ValueError(f"soc_step {soc_step!r} outside [0.001, 0.1]")
-    n = span / soc_step
-    if abs(n - round(n)) > 1e-6:
-        raise ValueError(f"soc_step {soc_step!r} does not divide the SoC window {span:g}")
-    grid = settings.soc_min + soc_step * np.arange(round(n) + 1)
+    n_steps = soc_grid_steps(soc_step, settings.soc_min, settings.soc_max)
+    grid = settings.soc_min + soc_step * np.arange(n_steps + 1)
     grid[-1] = settings.soc_max
     return grid

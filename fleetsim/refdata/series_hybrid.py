@@ -1,7 +1,9 @@
 """The series-hybrid parameter set of PE2024 (Tables 3, 5, 6, 7) and its reader (``data/series_hybrid/parameters.yaml``).
 
 One frozen record, :class:`SeriesHybridParameters`, whose field names are the YAML keys with their units;
-:func:`default_parameters` is the bundled file, read once per process.
+:func:`default_parameters` is the bundled file, read once per process. :func:`soc_grid_steps` is the rule of the
+DP's SoC grid step (SPEC §12.2), here so that the schema (``SeriesHybridSpec``) and the DP
+(:func:`fleetsim.powertrain.series_hybrid.dp.soc_grid`) check it in one place.
 """
 
 from __future__ import annotations
@@ -228,3 +230,20 @@ def default_parameters() -> SeriesHybridParameters:
     if _DEFAULT_PARAMETERS is None:
         _DEFAULT_PARAMETERS = load_parameters()
     return _DEFAULT_PARAMETERS
+
+
+def soc_grid_steps(soc_step: float, soc_min: float, soc_max: float) -> int:
+    """The number of steps of the uniform SoC grid from ``soc_min`` to ``soc_max`` with step ``soc_step`` [-].
+
+    Raises
+    ------
+    ValueError
+        If the step is outside [0.001, 0.1] or does not divide the window (0.85 for the defaults).
+    """
+    span = soc_max - soc_min
+    if not (0.001 - 1e-12 <= soc_step <= 0.1 + 1e-12):
+        raise ValueError(f"soc_step {soc_step!r} outside [0.001, 0.1]")
+    n = span / soc_step
+    if abs(n - round(n)) > 1e-6:
+        raise ValueError(f"soc_step {soc_step!r} does not divide the SoC window {span:g}")
+    return round(n)
