@@ -20,7 +20,7 @@ from fleetsim.exceptions import DataError
 from fleetsim.physics.noise import ar1_standardised
 from fleetsim.powertrain.series_hybrid.cycle_files import CYCLE_COLUMNS, read_duty_cycle_csv, write_duty_cycle_csv
 from fleetsim.powertrain.series_hybrid.model import DutyCycle, SeriesHybridParameters, default_parameters
-from fleetsim.powertrain.series_hybrid.table4 import (
+from fleetsim.refdata.table4 import (
     DEFAULT_TABLE4_PATH,
     HEAVY_PART,
     LIGHT_MEDIUM_PART,
