@@ -120,3 +120,26 @@ def test_nothing_half_written_on_error(tmp_path: Path, cycle_csv: Path, monkeypa
     with pytest.raises(RuntimeError):
         run_sizing_experiment(path, tmp_path / "out", workers=1)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["exp.yaml"]
+
+
+def test_the_batch_units_give_the_rows_of_the_direct_search(tmp_path: Path, cycle_csv: Path) -> None:
+    """The work units of the batch (the base, a DP-independent sweep reusing it, a DP-dependent one solving anew)
+    give exactly the rows of run_sizing and run_sweep called directly, on the serial and the Dask executor."""
+    from fleetsim.powertrain.series_hybrid.sizing import run_sizing, run_sweep
+
+    text = SMALL.format(csv=cycle_csv).replace("{battery_cost_eur_per_kwh: [100, 250]}",
+                                               "{battery_cost_eur_per_kwh: [100, 250], fuel_cost_eur_per_l: [0.6]}")
+    path = write_yaml(tmp_path, text)
+    plan = plan_batch(path, out=tmp_path / "serial")
+    assert [p.reuse_base for p in plan.sweep] == [True, True, False]
+    base = run_sizing(plan.cycle, plan.params, plan.grid, 0.05, workers=1)
+    sweep = run_sweep(plan.cycle, plan.params, plan.grid, plan.spec.sweep.parameters, 0.05, workers=1, base=base)
+    run_batch(plan, executor="serial")
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=1, processes=True, threads_per_worker=1, dashboard_address=None) as cluster:
+        outcome = run_batch(plan_batch(path, out=tmp_path / "dask"), executor="dask", scheduler=cluster.scheduler_address)
+    assert outcome.manifest["executor"] == "dask"
+    for name in ("serial", "dask"):
+        out = tmp_path / name
+        pd.testing.assert_frame_equal(pd.read_parquet(out / "configurations.parquet"), pd.DataFrame(base.rows))
+        pd.testing.assert_frame_equal(pd.read_parquet(out / "sweep.parquet"), pd.DataFrame(sweep))
