@@ -1,7 +1,9 @@
 """Experiment files (SPEC §13): a farm, a weather dataset, seasons, systems, an optional sweep, replicates, seed.
 
 An experiment file is one of the kinds of :data:`AnyExperimentSpec`, a discriminated union on ``kind``: ``fleet``
-(the default, :class:`ExperimentSpec`) or ``series_hybrid_sizing`` (fleetsim.config.sizing). Everything is validated before anything runs: unknown keys, wrong types, out-of-range values and broken
+(the default, :class:`ExperimentSpec`) or ``series_hybrid_sizing`` (fleetsim.config.sizing).
+
+Everything is validated before anything runs: unknown keys, wrong types, out-of-range values and broken
 references (farm file, weather folder, sweep paths, system names) raise a :class:`ConfigError` naming the file, the
 field path, the value and what is allowed.
 """
