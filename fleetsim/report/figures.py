@@ -24,7 +24,6 @@ from fleetsim.report.fig_energy import energy_factors, energy_table, fig_energy
 from fleetsim.report.fig_seasons import fig_distribution, fig_spring_by_date, fig_time_split
 from fleetsim.report.fig_sweeps import fig_factorial_gains, fig_factorial_panels, fig_sweep
 from fleetsim.report.results import NotFleetResults, ReportError, Results, load_results
-from fleetsim.report.sizing import is_sizing_results, make_sizing_report
 from fleetsim.report.style import DPI, file_stem, path_label, value_label
 
 __all__ = [
@@ -90,6 +89,10 @@ def make_report(out_dir: Path, *, formats: Sequence[str] = ("png",),
     try:
         res = load_results(Path(out_dir))
     except NotFleetResults as exc:
+        # imported here: report.sizing draws with pyplot on the Agg backend, which it selects when imported (a
+        # notebook that imports fleetsim.report keeps its own backend)
+        from fleetsim.report.sizing import is_sizing_results, make_sizing_report
+
         if is_sizing_results(Path(out_dir)):
             return make_sizing_report(Path(out_dir), formats=formats, progress=progress)
         log.info("skipping %s", exc)

@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 from fake_results import write_fake_results
 
-from fleetsim.report import ReportError, Results, load_results, make_report
+from fleetsim.report import NotFleetResults, ReportError, Results, load_results, make_report
 from fleetsim.report.figures import (
     draw_figures,
     fig_distribution,
@@ -93,11 +93,18 @@ def test_unknown_format_rejected_before_anything_is_written(tmp_path: Path) -> N
     assert not (tmp_path / "figures").exists()
 
 
-def test_series_hybrid_folder_is_skipped(tmp_path: Path) -> None:
+def test_series_hybrid_folder_is_not_fleet_results(tmp_path: Path) -> None:
+    # A sizing folder is not read as fleet results (NotFleetResults); since the sizing became an experiment kind of
+    # the one batch, make_report draws its own figures (report/sizing.py; tests/cli/test_run_cli.py runs one), so a
+    # folder with an empty configurations.parquet is an error there, not silently skipped.
     (tmp_path / "configurations.parquet").write_bytes(b"")
     (tmp_path / "summary.json").write_text(json.dumps({"optimum": {}}))
-    assert make_report(tmp_path) == []
-    assert not (tmp_path / "figures").exists()
+    with pytest.raises(NotFleetResults, match="series-hybrid sizing results"):
+        load_results(tmp_path)
+    with pytest.raises(Exception):  # noqa: B017 - pyarrow's error for an empty file
+        make_report(tmp_path)
+    figures = tmp_path / "figures"
+    assert not figures.exists() or not any(figures.iterdir())  # nothing half-drawn
 
 
 def test_partitioned_dataset_and_no_manifest(tmp_path: Path) -> None:
