@@ -25,13 +25,22 @@ from fleetsim.config.experiment import SweepPoint
 from fleetsim.config.schema import FarmSpec
 from fleetsim.inputs.fieldwork import draft_spread_factors
 from fleetsim.inputs.soil import SeasonSoil, season_soil
-from fleetsim.records import Record, RunRecord, StateRecord, TaskRecord, VehicleRecord, arrow_columns, arrow_fields
+from fleetsim.records import (
+    RECORDS,
+    Record,
+    RunRecord,
+    StateRecord,
+    TaskRecord,
+    VehicleRecord,
+    arrow_columns,
+    arrow_fields,
+)
 from fleetsim.weather.dataset import WeatherSeason
 
 log = logging.getLogger(__name__)
 
-#: The four tidy tables of SPEC §13.1 (one record type each, :data:`fleetsim.records.RECORDS`).
-TABLES = ("runs", "vehicles", "tasks", "states")
+#: The four tidy tables of SPEC §13.1, in the store's order: one record type each (:data:`fleetsim.records.RECORDS`).
+TABLES: tuple[str, ...] = tuple(RECORDS)
 
 #: runs.parquet after the key columns: the metrics of SPEC §13.1, in order, with their Arrow types
 #: (declared once, by :class:`fleetsim.records.RunRecord`).

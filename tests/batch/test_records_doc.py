@@ -87,3 +87,15 @@ def test_stored_tables_have_the_records_columns(tmp_path: Path, tiny_weather: Pa
         assert schema.names == keys + list(record.names())
         assert [f.type for f in schema][len(keys):] == [f.type for f in arrow_fields(record)]
     assert VehicleRecord.table == "vehicles" and TaskRecord.table == "tasks"
+
+
+def test_summary_and_report_read_only_declared_columns() -> None:
+    from fleetsim.batch.summary import DISTRIBUTED, MEANS
+    from fleetsim.batch.worker import RUN_METRICS, TABLES
+    from fleetsim.report.tables import ACTIVE_STATES, IDLE_STATE
+
+    runs = set(RunRecord.names())
+    assert set(DISTRIBUTED) | set(MEANS) <= runs
+    assert {c for c, _ in ACTIVE_STATES} | {IDLE_STATE} <= runs
+    assert TABLES == ("runs", "vehicles", "tasks", "states")
+    assert [n for n, _ in RUN_METRICS] == list(RunRecord.names())
