@@ -132,3 +132,47 @@ def test_the_run_limit_of_the_des_is_the_physics_eq14_bit_for_bit():
     by_scalar = np.array([field_run_time_h(float(c), float(r), float(p)) for c, r, p in zip(capacity, road, power)])
     assert (by_scalar == by_array).all() and (by_array == 0).any() and (by_array > 0).any()
     assert field_run_time_h(31.33, 0.5, 40.0) == (31.33 - 2.0 * 0.5) / 40.0
+
+
+def test_a_store_kept_by_the_policy_is_replenished_when_it_cannot_do_the_next_run(always_workable, dry_season):
+    """A policy that never sends the vehicle to charge: after a run to its Eq. 14 limit the battery holds no run, so
+    the tractor replenishes before each later run — one charge fewer than runs — and every balance closes."""
+    from typing import Literal
+
+    from fleetsim.sim.charging import ProportionalCharging, register_charging_policy
+
+    class NeverSpec(ChargingSpec):
+        kind: Literal["never"] = "never"  # type: ignore[assignment]
+
+    @register_charging_policy("never")
+    class Never(ProportionalCharging):
+        def when_to_leave(self, vehicle, now_h: float) -> bool:
+            return False
+
+    try:
+        farm = tiny_farm(fields=((1, 20.0, 1.0),))
+        every_run = run_scenario_year(farm, system(CC), dry_season, soil=always_workable)
+        never = run_scenario_year(farm, system(CC).model_copy(update={"charging": NeverSpec()}), dry_season,
+                                  soil=always_workable)
+    finally:
+        CHARGING_POLICIES.pop("never", None)
+    assert never.run.complete and never.vehicles[0].runs == every_run.vehicles[0].runs >= 3
+    assert never.run.charges == never.vehicles[0].runs - 1 == every_run.run.charges - 1
+    assert never.vehicles[0].field_area_ha == pytest.approx(20.0)
+
+
+def test_every_registered_supply_satisfies_the_protocol():
+    import simpy
+
+    from fleetsim.powertrain import make_powertrain
+    from fleetsim.sim.ledger import Ledger
+    from fleetsim.sim.supplies import Supply
+
+    specs = {"conductive": CC, "battery_exchange": with_(CC, energy_supply={"kind": "battery_exchange",
+                                                                            "spare_batteries": 1}),
+             "pump": DIESEL, "pump_and_charger": HYBRID}
+    for kind, data in specs.items():
+        spec = system(data)
+        ctx = SupplyContext(simpy.Environment(), Ledger(1), make_powertrain(spec.vehicles), 1)
+        supply = make_supply(spec.energy_supply, ctx)
+        assert isinstance(supply, Supply) and isinstance(supply, SUPPLIES[kind])

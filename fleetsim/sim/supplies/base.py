@@ -250,9 +250,12 @@ class SupplyBase:
         """The supply of ``spec`` in ``ctx`` (what :func:`fleetsim.sim.supplies.make_supply` calls)."""
         return cls(spec, ctx)
 
-    # the protocol's defaults
+    # the protocol's defaults: no booking on arrival (the tractor goes through replenish)
     def book(self, vehicle: Any) -> tuple[simpy.Event, Any] | None:
         return None
+
+    def finish(self, vehicle: Any, token: Any) -> None:
+        raise NotImplementedError(f"{type(self).__name__} books no replenishment: its book() returns None")
 
     def attach(self, vehicle: Any) -> None:
         return None
