@@ -8,9 +8,11 @@ the usable window left, and goes on to the next task with what it has. The tract
 
 The policy is one class and one registry line (``@register_charging_policy``); its parameter lives in its own
 spec, a subclass of :class:`~fleetsim.config.schema.ChargingSpec` with its own ``kind``, given to a system in code
-(``SystemSpec(..., charging=ThresholdChargingSpec(threshold=0.5))``). To name it in a YAML file as well, add the
-kind to ``ChargingSpec`` in ``fleetsim/config/schema.py`` — the schema is the one place that declares what a file
-may say. Run by ``tests/sim/test_examples.py``.
+(``SystemSpec(..., charging=ThresholdChargingSpec(threshold=0.5))``) and run with
+:func:`fleetsim.sim.scenario.run_scenario_year`. To name it in a YAML file — and so in batch runs, which read
+specs from files and rebuild them from dumps — add the spec to ``fleetsim/config/schema.py`` (the ``kind`` of
+``ChargingSpec``, or a union with this spec): the schema is the one place that declares what a file may say.
+Run by ``tests/sim/test_examples.py``.
 """
 
 from __future__ import annotations

@@ -7,9 +7,10 @@ thing: every session takes ``overhead_min`` longer than the charging policy's ti
 too, through ``service_time_h``.
 
 Its parameters live in its own spec, a subclass of the conductive spec with its own ``kind``. A system in code
-takes it with ``system.model_copy(update={"energy_supply": spec})``; to name it in a YAML file, add the spec class
-to ``EnergySupplySpec`` in ``fleetsim/config/schema.py`` (the one place that declares what a file may say). Run by
-``tests/sim/test_examples.py``.
+takes it with ``system.model_copy(update={"energy_supply": spec})`` and runs with
+:func:`fleetsim.sim.scenario.run_scenario_year`; to name it in a YAML file (and so in batch runs), add the spec
+class to the ``EnergySupplySpec`` union in ``fleetsim/config/schema.py`` (the one place that declares what a file
+may say). Run by ``tests/sim/test_examples.py``.
 """
 
 from __future__ import annotations
