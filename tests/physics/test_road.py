@@ -18,6 +18,7 @@ from hypothesis import strategies as st
 
 from fleetsim.physics.road import (
     RoadTrip,
+    authors_road_speed_kmh,
     average_road_speed_kmh,
     road_trip,
     speed_profile,
@@ -179,3 +180,11 @@ def test_keyword_defaults_mirror_physics_defaults_yaml() -> None:
 def test_road_constants_reject_a_gradient() -> None:
     with pytest.raises(ValueError, match="road_gradient_deg"):
         road_constants({**load_physics_defaults(), "road_gradient_deg": 2})
+
+
+@given(distance_km=st.floats(0.6, 50.0))
+def test_authors_road_speed_is_the_fixed_point_of_their_transport_block(distance_km: float) -> None:
+    # v* = 2 d_a / t_a = 2 × 0.29 / 0.03333333 = 17.4 km/h; it solves v = D / ((D − 2 d_a)/v + t_a) for every D
+    v = authors_road_speed_kmh()
+    assert v == pytest.approx(17.4, rel=1e-6)
+    assert distance_km / ((distance_km - 2 * 0.29) / v + 0.03333333) == pytest.approx(v, **HAND)
