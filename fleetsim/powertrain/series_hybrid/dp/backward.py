@@ -58,12 +58,12 @@ class BackwardProblem:
 def backward_numpy(b: BackwardProblem) -> np.ndarray:
     """The backward recursion (Eq. 16) with whole-grid numpy operations per step: the reference path.
 
-    61 lines: one loop over time whose locals are bound once before it (a hot path); splitting the body would
-    add a Python call per 1-s step.
-
     Fills ``b.w_store`` or ``b.policy`` and returns W of step 0, (8, S) [€]. One step: one gather of both
     stencil points from a padded value array, a few (8, S) operations, one (8, 8, S) add and a minimum over
     the control.
+
+    Why one function of ~60 lines: one loop over time whose locals are bound once before it (a hot path);
+    splitting the body would add a Python call per 1-s step.
     """
     n_t, n_s = b.trans.shape[0], b.grid.size
     pad = b.pad

@@ -65,6 +65,9 @@ def forward_numpy(
     ------
     ArithmeticError
         If no control is admissible (cannot happen inside the band, kept as a guard).
+
+    Why one function of ~85 lines: 16 arguments and the docstring take half; the loop body mirrors
+    ``_kernels.forward_kernel`` statement by statement so that the two can be read side by side.
     """
     n_t = feas_lo.shape[0]
     h = grid[1] - grid[0]

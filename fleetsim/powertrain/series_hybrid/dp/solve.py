@@ -173,6 +173,10 @@ def solve_dp(
     -------
     DPResult
         ``feasible`` is False (and costs are ∞) when no admissible control sequence exists.
+
+    Notes
+    -----
+    Its body is ~45 lines of calls, one per step of the solution; the rest is the docstring of 13 parameters.
     """
     if backend not in BACKENDS:
         raise ValueError(f"backend {backend!r} is not one of {BACKENDS}")
