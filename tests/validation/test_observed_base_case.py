@@ -27,7 +27,9 @@ def _base_case(seasons) -> dict[str, list[dict]]:
         for season in seasons:
             # raises InvariantError on a broken time/energy/battery/area balance
             run = run_scenario_year(point.farm, point.system, season, model=point.model).run
-            by.setdefault(point.system.name, []).append(run)
+            # the run record holds the metrics; the keys (system, season) are the caller's, as in the batch
+            by.setdefault(point.system.name, []).append({**run.as_dict(), "system": point.system.name,
+                                                         "season": season.label})
     return by
 
 
