@@ -5,6 +5,7 @@ from __future__ import annotations
 import runpy
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import pandas as pd
@@ -33,7 +34,7 @@ def test_quickstart_runs_and_draws(tmp_path: Path) -> None:
     assert res.manifest["experiment"]["name"] == "quickstart_cc_charger"
 
 
-def test_model_copy_validates_and_the_api_tables(tmp_path: Path) -> None:
+def test_model_copy_validates_and_the_api_tables(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     exp = fleetsim.load_experiment(EXPERIMENTS_DIR / "uppsala_base.yaml")
     with pytest.raises(ConfigError, match="replicates"):
         exp.model_copy(update={"replicates": 0})
@@ -47,8 +48,10 @@ def test_model_copy_validates_and_the_api_tables(tmp_path: Path) -> None:
         assert isinstance(table, pd.DataFrame) and len(table) > 0
     assert list(res.vehicles["vehicle"].unique()) == [0, 1]
     assert list(res.summary()["system"]) == ["Diesel-24"]
-    # run from the file gives the same runs table as from the in-memory copy of the same experiment
+    # without out: a new temporary folder (here under tmp_path); the same experiment gives the same runs table
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
     again = fleetsim.run(exp.model_copy(update={"systems": (exp.system("Diesel-24"),)}), seasons="1-2", workers=1)
+    assert again.out_dir.parent == tmp_path and again.out_dir.name.startswith("fleetsim-")
     pd.testing.assert_frame_equal(again.runs, res.runs)
 
 
