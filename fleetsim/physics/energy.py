@@ -268,7 +268,8 @@ def field_run_time_h(
         if field_power_kw <= 0:
             raise PhysicsError(f"field power {field_power_kw} kW: must be > 0")
         spare_kwh = wheel_energy_now_kwh - 2.0 * road_wheel_energy_one_way_kwh
-        return (spare_kwh if spare_kwh > 0.0 else 0.0) / field_power_kw
+        # `<=` (not `>`) so that a NaN energy stays NaN, as np.maximum keeps it, instead of becoming a 0-h run
+        return (0.0 if spare_kwh <= 0.0 else spare_kwh) / field_power_kw
     p = np.asarray(field_power_kw, dtype=float)
     if np.any(p <= 0):
         raise PhysicsError(f"field power {np.min(p)} kW: must be > 0")

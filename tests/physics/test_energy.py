@@ -6,6 +6,8 @@ Tolerances: printed values are met within ±0.5 in their last printed digit (31.
 
 from __future__ import annotations
 
+import math
+
 import inspect
 
 import numpy as np
@@ -122,6 +124,12 @@ def test_field_run_time_scalars_give_the_bits_of_the_array_form(wheel_kwh: float
     scalar = field_run_time_h(wheel_kwh, road_kwh, power_kw)
     array = field_run_time_h(np.array(wheel_kwh), np.array(road_kwh), np.array(power_kw))
     assert type(scalar) is float and scalar == array and scalar >= 0.0
+
+
+def test_field_run_time_keeps_a_nan_energy_nan_in_both_forms() -> None:
+    # a NaN upstream must reach the run's balance checks, not turn into a silent 0-h run
+    assert math.isnan(field_run_time_h(float("nan"), 0.9, 50.0))
+    assert math.isnan(float(field_run_time_h(np.array(float("nan")), np.array(0.9), np.array(50.0))))
 
 
 @settings(max_examples=50, deadline=None)
