@@ -6,9 +6,8 @@ Tolerances: printed values are met within ±0.5 in their last printed digit (31.
 
 from __future__ import annotations
 
-import math
-
 import inspect
+import math
 
 import numpy as np
 import pytest
