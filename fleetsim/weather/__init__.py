@@ -12,13 +12,33 @@ This ``__all__`` is the public surface the command line uses (``from fleetsim.we
 
 from __future__ import annotations
 
-from fleetsim.weather.dataset import WeatherDataset, WeatherSeason
-from fleetsim.weather.generator import BUNDLED_PARAMETER_FILE, generate, load_parameters
-from fleetsim.weather.plausibility import implausible_seasons, short_seasons
+from typing import TYPE_CHECKING, Any
+
 from fleetsim.weather.season_labels import SEASONS_HELP, SEASONS_HINT
-from fleetsim.weather.smhi import import_smhi
-from fleetsim.weather.stats import dataset_statistics
-from fleetsim.weather.tables import import_table
+
+if TYPE_CHECKING:  # pragma: no cover
+    from fleetsim.weather.dataset import WeatherDataset, WeatherSeason
+    from fleetsim.weather.generator import BUNDLED_PARAMETER_FILE, generate, load_parameters
+    from fleetsim.weather.plausibility import implausible_seasons, short_seasons
+    from fleetsim.weather.smhi import import_smhi
+    from fleetsim.weather.stats import dataset_statistics
+    from fleetsim.weather.tables import import_table
+
+#: Where each public name lives. They are imported when first used (PEP 562), not with the package: every
+#: ``fleetsim.weather.*`` import runs this file, and ``fleetsim --help``, the CLI's option texts and each batch
+#: worker should not pay for pandas, pyarrow and the generator's tables (0.2 s against 1.5 s to start the CLI).
+_LAZY: dict[str, str] = {
+    "WeatherDataset": "dataset",
+    "WeatherSeason": "dataset",
+    "BUNDLED_PARAMETER_FILE": "generator",
+    "generate": "generator",
+    "load_parameters": "generator",
+    "implausible_seasons": "plausibility",
+    "short_seasons": "plausibility",
+    "import_smhi": "smhi",
+    "dataset_statistics": "stats",
+    "import_table": "tables",
+}
 
 __all__ = [
     "BUNDLED_PARAMETER_FILE",
@@ -34,3 +54,14 @@ __all__ = [
     "load_parameters",
     "short_seasons",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        # plain imports, so that the import linter sees what the package exposes
+        from fleetsim.weather import dataset, generator, plausibility, smhi, stats, tables
+
+        modules = {"dataset": dataset, "generator": generator, "plausibility": plausibility, "smhi": smhi,
+                   "stats": stats, "tables": tables}
+        return getattr(modules[_LAZY[name]], name)
+    raise AttributeError(f"module 'fleetsim.weather' has no attribute {name!r}")
