@@ -8,7 +8,7 @@ nothing), :func:`run_batch` (run and store), :func:`run_experiment` (both), and 
 
 from fleetsim.batch.kinds.fleet import BatchOutcome, BatchPlan
 from fleetsim.batch.kinds.sizing import SizingOutcome, SizingPlan
-from fleetsim.batch.runner import plan_batch, run_batch, run_experiment
+from fleetsim.batch.runner import Terminated, plan_batch, run_batch, run_experiment
 from fleetsim.batch.summary import format_errors, format_table
 from fleetsim.batch.synth_cache import parse_seasons_option
 
@@ -17,6 +17,7 @@ __all__ = [
     "BatchPlan",
     "SizingOutcome",
     "SizingPlan",
+    "Terminated",
     "format_errors",
     "format_table",
     "parse_seasons_option",

@@ -60,7 +60,7 @@ def run_command(args: argparse.Namespace) -> int:
 
     say = progress_lines(args.quiet)
     say(f"reading {args.experiment}, its farm and weather, and planning the scenario-years …")
-    from fleetsim.batch import format_table, parse_seasons_option, plan_batch, run_batch
+    from fleetsim.batch import Terminated, format_table, parse_seasons_option, plan_batch, run_batch
 
     seasons = parse_seasons_option(args.seasons) if args.seasons is not None else None
     if args.executor == "dask":
@@ -73,8 +73,13 @@ def run_command(args: argparse.Namespace) -> int:
                       force=args.force)
     for line in plan.warnings:
         print(f"fleetsim: warning: {line}", file=sys.stderr)
-    outcome = run_batch(plan, executor=args.executor, workers=args.workers, scheduler=args.scheduler,
-                        progress=not args.quiet)
+    try:
+        outcome = run_batch(plan, executor=args.executor, workers=args.workers, scheduler=args.scheduler,
+                            progress=not args.quiet)
+    except KeyboardInterrupt as exc:  # a kind that keeps nothing part-way (the sizing: its folder is written whole)
+        print(f"fleetsim: interrupted; nothing was written to {plan.out_dir} (run again to start afresh)",
+              file=sys.stderr)
+        return EXIT_TERMINATED if isinstance(exc, Terminated) else EXIT_INTERRUPTED
     out = outcome.out_dir
     if not args.quiet and plan.kind == "series_hybrid_sizing":  # PE2024's sizing (SPEC §12.3): its summary.json
         print(json.dumps(outcome.summary, indent=2, default=str))

@@ -148,3 +148,27 @@ def test_no_worker_outlives_a_killed_parent(tmp_path):
         if proc.poll() is None:
             proc.kill()
     assert _wait_for(lambda: not any(_alive(k) for k in kids), 15), [k for k in kids if _alive(k)]
+
+
+@posix
+def test_sigterm_stops_a_sizing_run_with_143_and_writes_nothing(tmp_path):
+    # the sizing keeps nothing part-way (its folder is written whole at the end): SIGTERM exits 143 like a fleet run
+    from fleetsim.paths import EXPERIMENTS_DIR
+
+    out = tmp_path / "out"
+    code = "import sys; from fleetsim.cli import main; sys.exit(main())"
+    proc = subprocess.Popen([sys.executable, "-c", code, "run", str(EXPERIMENTS_DIR / "series_hybrid_vineyard.yaml"),
+                             "--out", str(out), "--workers", "2", "--quiet"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    try:
+        assert _wait_for(lambda: len(_descendants(proc.pid)) >= 3), "the worker pool did not start"
+        time.sleep(1.0)
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    text = err.decode()
+    assert proc.returncode == 143, text
+    assert "interrupted" in text and "Traceback" not in text
+    assert not out.exists()

@@ -166,7 +166,7 @@ def solve_dp(
         interpolation errors near the end on coarse grids; the hard form is the default.
     backend
         ``"numba"`` (default): the backward recursion and the forward pass as compiled loops
-        (``_dp_kernels``); ``"numpy"``: the whole-grid numpy formulation, kept as the reference. Both give
+        (``dp/_kernels.py``); ``"numpy"``: the whole-grid numpy formulation, kept as the reference. Both give
         the same numbers (the same floating-point operations in the same order).
 
     Returns
