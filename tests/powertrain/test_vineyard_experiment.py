@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 
 from fleetsim.batch import plan_batch, run_batch
-from fleetsim.batch.kinds import sizing as sizing_kind
+from fleetsim.batch.kinds.sizing import finish as sizing_kind
 from fleetsim.exceptions import ConfigError
 from fleetsim.paths import EXPERIMENTS_DIR
 from fleetsim.powertrain.series_hybrid.duty_cycle import generate_vineyard_day, write_duty_cycle_csv
