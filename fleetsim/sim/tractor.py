@@ -13,6 +13,7 @@ the task first) and (7) is one more (the supply's queue is scheduled on arrival)
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -50,7 +51,7 @@ class Schedule:
     hours_per_day: float | None = None
     counter_h: float | None = None
 
-    @property
+    @functools.cached_property  # asked twice per field run under the counter: computed once
     def working_hours(self) -> float:
         """The gate's open hours per counter cycle, and the cap on a run [h]."""
         return 24.0 if self.hours_per_day is None else self.hours_per_day
@@ -146,6 +147,7 @@ class Tractor(CarryOverRuns):
         env, vid = self.env, self.id
         next_task = self.dispatcher.next_task
         trips = self.trips
+        supply = self.supply
         while True:
             task = next_task(vid, env._now)
             wait = self._wait_before_run(task)
@@ -170,7 +172,14 @@ class Tractor(CarryOverRuns):
             else:
                 yield from self._field_run(task, trip, cap_h)
             if self.charging.when_to_leave(self, env._now):
-                yield from self._replenish()
+                # step (7), as _replenish, with the common booked half inline (one generator less per field run)
+                self._kept_store = False
+                booked = supply.book(self)
+                if booked is not None:
+                    yield booked[0]
+                    supply.finish(self, booked[1])
+                else:
+                    yield from supply.replenish(self)
             else:
                 self._kept_store = True
 
