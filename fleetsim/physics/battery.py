@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 
 
-def ageing_coefficient_set(charger_power_kw: float, rated_kwh: float, limits: Sequence[float] = (0.5, 2.0)) -> int:
+def ageing_coefficient_set(charger_power_kw: float, rated_kwh: float, limits: Sequence[float]) -> int:
     """The coefficient set (1, 2 or 3) of a charger / battery pair (start_function.m ``C_rate``).
 
     P_C / E_R < 0.5 → 1; 0.5 ≤ P_C / E_R < 2 → 2; otherwise 3.
@@ -20,7 +20,8 @@ def ageing_coefficient_set(charger_power_kw: float, rated_kwh: float, limits: Se
     ----------
     charger_power_kw : P_C [kW]
     rated_kwh : E_R [kWh]
-    limits : the two ratio limits [h⁻¹]
+    limits : the two ratio limits [h⁻¹], (0.5, 2.0) in the authors' model (``ageing_c_rate_limits`` of
+        ``data/lagnelov2020_model.yaml``, their one place)
     """
     ratio = charger_power_kw / rated_kwh
     if ratio < limits[0]:
@@ -45,7 +46,7 @@ def capacity_factor(cycles: float, coefficients: Sequence[float]) -> float:
 
 
 def coefficients_for(table: Mapping[int, Sequence[float]], charger_power_kw: float, rated_kwh: float,
-                     limits: Sequence[float] = (0.5, 2.0)) -> tuple[float, float, float, float]:
+                     limits: Sequence[float]) -> tuple[float, float, float, float]:
     """The cubic's coefficients for a charger / battery pair from a table {set: (a, b, d, e)}."""
     a, b, d, e = table[ageing_coefficient_set(charger_power_kw, rated_kwh, limits)]
     return float(a), float(b), float(d), float(e)

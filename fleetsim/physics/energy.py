@@ -17,6 +17,20 @@ import numpy as np
 import numpy.typing as npt
 
 from fleetsim.exceptions import PhysicsError
+from fleetsim.physics.constants import (
+    BATTERY_EFFICIENCY,
+    CHARGER_EFFICIENCY,
+    DIESEL_DENSITY_KG_PER_L,
+    DIESEL_ENGINE_EFFICIENCY,
+    DIESEL_NET_CALORIFIC_VALUE_MJ_PER_KG,
+    DIESEL_TANK_L,
+    MOTOR_EFFICIENCY,
+    PUMP_FLOW_L_PER_MIN,
+    SOC_MAX,
+    SOC_MIN,
+    TRANSMISSION_EFFICIENCY,
+    VEHICLE_POWER_KW,
+)
 
 ArrayLike = npt.ArrayLike
 FloatOrArray = float | np.ndarray
@@ -35,7 +49,9 @@ def _out(x: np.ndarray | float) -> FloatOrArray:
 # --------------------------------------------------------------------------------------------------------------
 
 
-def rated_power_kw(vehicle_power_kw: ArrayLike = 50.0, transmission_efficiency: float = 0.85) -> FloatOrArray:
+def rated_power_kw(
+    vehicle_power_kw: ArrayLike = VEHICLE_POWER_KW, transmission_efficiency: float = TRANSMISSION_EFFICIENCY
+) -> FloatOrArray:
     """Rated power P_R = P_V / η_transmission [kW] (L2020 Eq. 1, SPEC §7): 50 kW → 58.8 kW.
 
     (L2020 §2.3 prints 58.5 kW; 50 / 0.85 = 58.82 kW.)
@@ -55,11 +71,11 @@ def rated_power_kw(vehicle_power_kw: ArrayLike = 50.0, transmission_efficiency: 
 
 def battery_wheel_energy_kwh(
     rated_kwh: ArrayLike,
-    soc_min: float = 0.2,
-    soc_max: float = 1.0,
-    battery_efficiency: float = 0.97,
-    motor_efficiency: float = 0.95,
-    transmission_efficiency: float = 0.85,
+    soc_min: float = SOC_MIN,
+    soc_max: float = SOC_MAX,
+    battery_efficiency: float = BATTERY_EFFICIENCY,
+    motor_efficiency: float = MOTOR_EFFICIENCY,
+    transmission_efficiency: float = TRANSMISSION_EFFICIENCY,
 ) -> FloatOrArray:
     """Wheel energy of a full battery window, E_R (θ_max − θ_min) η_b η_m η_t [kWh] (L2020 Eq. 2, SPEC §7).
 
@@ -77,9 +93,9 @@ def battery_wheel_energy_kwh(
 
 def wheel_energy_from_battery_kwh(
     battery_kwh: ArrayLike,
-    battery_efficiency: float = 0.97,
-    motor_efficiency: float = 0.95,
-    transmission_efficiency: float = 0.85,
+    battery_efficiency: float = BATTERY_EFFICIENCY,
+    motor_efficiency: float = MOTOR_EFFICIENCY,
+    transmission_efficiency: float = TRANSMISSION_EFFICIENCY,
 ) -> FloatOrArray:
     """Wheel energy delivered by drawing ``battery_kwh`` (ΔSoC × E_R) from the battery [kWh] (SPEC §7).
 
@@ -94,9 +110,9 @@ def wheel_energy_from_battery_kwh(
 
 def battery_energy_for_wheel_kwh(
     wheel_kwh: ArrayLike,
-    battery_efficiency: float = 0.97,
-    motor_efficiency: float = 0.95,
-    transmission_efficiency: float = 0.85,
+    battery_efficiency: float = BATTERY_EFFICIENCY,
+    motor_efficiency: float = MOTOR_EFFICIENCY,
+    transmission_efficiency: float = TRANSMISSION_EFFICIENCY,
 ) -> FloatOrArray:
     """Battery energy (ΔSoC × E_R) drawn to deliver ``wheel_kwh`` at the wheels [kWh] (SPEC §7).
 
@@ -117,7 +133,8 @@ def battery_energy_for_wheel_kwh(
 
 
 def diesel_energy_per_litre_kwh(
-    density_kg_per_l: float = 0.845, net_calorific_value_mj_per_kg: float = 43.1
+    density_kg_per_l: float = DIESEL_DENSITY_KG_PER_L,
+    net_calorific_value_mj_per_kg: float = DIESEL_NET_CALORIFIC_VALUE_MJ_PER_KG,
 ) -> float:
     """Energy content of one litre of diesel, ρ H / 3.6 [kWh/L] (SPEC §7): 10.12 kWh/L.
 
@@ -130,7 +147,9 @@ def diesel_energy_per_litre_kwh(
 
 
 def diesel_tank_energy_kwh(
-    tank_l: ArrayLike = 130.0, density_kg_per_l: float = 0.845, net_calorific_value_mj_per_kg: float = 43.1
+    tank_l: ArrayLike = DIESEL_TANK_L,
+    density_kg_per_l: float = DIESEL_DENSITY_KG_PER_L,
+    net_calorific_value_mj_per_kg: float = DIESEL_NET_CALORIFIC_VALUE_MJ_PER_KG,
 ) -> FloatOrArray:
     """Energy in a diesel tank, E_R = V ρ H [kWh], all of it usable (L2020 §2.8, SPEC §7): 130 L → 1315 kWh.
 
@@ -145,11 +164,11 @@ def diesel_tank_energy_kwh(
 
 
 def diesel_wheel_energy_kwh(
-    tank_l: ArrayLike = 130.0,
-    density_kg_per_l: float = 0.845,
-    net_calorific_value_mj_per_kg: float = 43.1,
-    engine_efficiency: float = 0.30,
-    transmission_efficiency: float = 0.85,
+    tank_l: ArrayLike = DIESEL_TANK_L,
+    density_kg_per_l: float = DIESEL_DENSITY_KG_PER_L,
+    net_calorific_value_mj_per_kg: float = DIESEL_NET_CALORIFIC_VALUE_MJ_PER_KG,
+    engine_efficiency: float = DIESEL_ENGINE_EFFICIENCY,
+    transmission_efficiency: float = TRANSMISSION_EFFICIENCY,
 ) -> FloatOrArray:
     """Wheel energy of a full diesel tank, E_R η_engine η_transmission [kWh] (SPEC §7): 1315 → 335.4 kWh.
 
@@ -167,10 +186,10 @@ def diesel_wheel_energy_kwh(
 
 def diesel_litres_for_wheel_kwh(
     wheel_kwh: ArrayLike,
-    density_kg_per_l: float = 0.845,
-    net_calorific_value_mj_per_kg: float = 43.1,
-    engine_efficiency: float = 0.30,
-    transmission_efficiency: float = 0.85,
+    density_kg_per_l: float = DIESEL_DENSITY_KG_PER_L,
+    net_calorific_value_mj_per_kg: float = DIESEL_NET_CALORIFIC_VALUE_MJ_PER_KG,
+    engine_efficiency: float = DIESEL_ENGINE_EFFICIENCY,
+    transmission_efficiency: float = TRANSMISSION_EFFICIENCY,
 ) -> FloatOrArray:
     """Diesel burnt to deliver ``wheel_kwh`` at the wheels [L] (SPEC §7): wheel / (η_e η_t) / (ρ H / 3.6).
 
@@ -185,7 +204,9 @@ def diesel_litres_for_wheel_kwh(
 
 
 def pump_power_kw(
-    flow_l_per_min: ArrayLike = 50.0, density_kg_per_l: float = 0.845, net_calorific_value_mj_per_kg: float = 43.1
+    flow_l_per_min: ArrayLike = PUMP_FLOW_L_PER_MIN,
+    density_kg_per_l: float = DIESEL_DENSITY_KG_PER_L,
+    net_calorific_value_mj_per_kg: float = DIESEL_NET_CALORIFIC_VALUE_MJ_PER_KG,
 ) -> FloatOrArray:
     """Energy flow of a diesel pump [kW] (L2020 §2.8, SPEC §8): 50 L/min → 30.3 MW.
 
@@ -199,7 +220,7 @@ def pump_power_kw(
     return _out(litres_per_h * diesel_energy_per_litre_kwh(density_kg_per_l, net_calorific_value_mj_per_kg))
 
 
-def refuel_time_h(litres: ArrayLike, flow_l_per_min: float = 50.0) -> FloatOrArray:
+def refuel_time_h(litres: ArrayLike, flow_l_per_min: float = PUMP_FLOW_L_PER_MIN) -> FloatOrArray:
     """Time to pump ``litres`` of diesel [h] (SPEC §8): 130 L at 50 L/min → 2.6 min.
 
     Parameters
@@ -216,7 +237,7 @@ def refuel_time_h(litres: ArrayLike, flow_l_per_min: float = 50.0) -> FloatOrArr
 
 
 def charge_time_h(
-    energy_into_battery_kwh: ArrayLike, charger_power_kw: ArrayLike, charger_efficiency: float = 0.95
+    energy_into_battery_kwh: ArrayLike, charger_power_kw: ArrayLike, charger_efficiency: float = CHARGER_EFFICIENCY
 ) -> FloatOrArray:
     """Linear (CC/CV-approximated) charging time E / (P_C η_charger) [h] (L2020 Eq. 15, SPEC §8, §16).
 
@@ -232,7 +253,7 @@ def charge_time_h(
     return _out(np.asarray(energy_into_battery_kwh, dtype=float) / (p * charger_efficiency))
 
 
-def grid_energy_kwh(energy_into_battery_kwh: ArrayLike, charger_efficiency: float = 0.95) -> FloatOrArray:
+def grid_energy_kwh(energy_into_battery_kwh: ArrayLike, charger_efficiency: float = CHARGER_EFFICIENCY) -> FloatOrArray:
     """Grid energy for a charge, energy into the battery / η_charger [kWh] (SPEC §8).
 
     Parameters

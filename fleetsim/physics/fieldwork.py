@@ -18,6 +18,21 @@ import numpy as np
 import numpy.typing as npt
 
 from fleetsim.exceptions import PhysicsError
+from fleetsim.physics.constants import (
+    AIR_DENSITY_KG_M3,
+    DRAFT_CORRECTION,
+    DRAG_COEFFICIENT,
+    FIELD_EFFICIENCY,
+    FIELD_GRADIENT_DEG,
+    FIELD_SPEED_KMH,
+    FRONTAL_AREA_M2,
+    G_M_S2,
+    MOTION_RESISTANCE_BN,
+    ROLLING_RESISTANCE_FIELD,
+    SLIP,
+    SOIL_TEXTURE_FACTOR_CLAY_LOAM,
+    TOOL_SPACING_M,
+)
 from fleetsim.physics.forces import force_power_kw, no_task_force_n
 
 ArrayLike = npt.ArrayLike
@@ -29,8 +44,9 @@ WidthRule = Literal["power_limited", "fixed"]
 IMPLEMENT_MODELS: tuple[str, ...] = ("asae_per_m", "asae_per_tool", "asae_per_row", "empirical")
 ASAE_MODELS: tuple[str, ...] = ("asae_per_m", "asae_per_tool", "asae_per_row")
 WIDTH_RULES: tuple[str, ...] = ("power_limited", "fixed")
-#: Width per tool or row of a per-tool/per-row ASAE implement when its row gives none [m] (SPEC §5).
-DEFAULT_TOOL_SPACING_M = 0.2
+#: Width per tool or row of a per-tool/per-row ASAE implement when its row gives none [m] (SPEC §5; the value is
+#: :data:`fleetsim.physics.constants.TOOL_SPACING_M`).
+DEFAULT_TOOL_SPACING_M = TOOL_SPACING_M
 
 
 def _out(x: np.ndarray | float) -> FloatOrArray:
@@ -71,7 +87,9 @@ def asae_draft_n(
                 * np.asarray(depth_cm, dtype=float))
 
 
-def work_rate_ha_per_h(width_m: ArrayLike, speed_kmh: ArrayLike, field_efficiency: ArrayLike = 0.8) -> FloatOrArray:
+def work_rate_ha_per_h(
+    width_m: ArrayLike, speed_kmh: ArrayLike, field_efficiency: ArrayLike = FIELD_EFFICIENCY
+) -> FloatOrArray:
     """Overall rate of work C_o = W S η_field / 10 [ha/h] (L2020 Eq. 13).
 
     Parameters
@@ -150,9 +168,9 @@ class ImplementSpec:
 def implement_power_kw(
     spec: ImplementSpec,
     width_m: ArrayLike,
-    speed_kmh: ArrayLike = 5.0,
-    soil_factor: ArrayLike = 1.0,
-    draft_correction: ArrayLike = 1.0,
+    speed_kmh: ArrayLike = FIELD_SPEED_KMH,
+    soil_factor: ArrayLike = SOIL_TEXTURE_FACTOR_CLAY_LOAM,
+    draft_correction: ArrayLike = DRAFT_CORRECTION,
 ) -> FloatOrArray:
     """Power drawn by an implement [kW] (L2020 Eq. 9, 11; empirical rows of Table A.2).
 
@@ -187,9 +205,9 @@ def power_limited_width_m(
     spec: ImplementSpec,
     vehicle_power_kw: ArrayLike,
     no_task_power_kw: ArrayLike,
-    speed_kmh: ArrayLike = 5.0,
-    soil_factor: ArrayLike = 1.0,
-    draft_correction: ArrayLike = 1.0,
+    speed_kmh: ArrayLike = FIELD_SPEED_KMH,
+    soil_factor: ArrayLike = SOIL_TEXTURE_FACTOR_CLAY_LOAM,
+    draft_correction: ArrayLike = DRAFT_CORRECTION,
 ) -> FloatOrArray:
     """Widest implement the vehicle's power allows, W = min(W_max, W: P_field(W) = P_V) [m] (SPEC §5).
 
@@ -249,24 +267,25 @@ def field_operation(
     vehicle_power_kw: float,
     mass_kg: float,
     width_rule: WidthRule = "power_limited",
-    soil_factor: float = 1.0,
-    draft_correction: float = 1.0,
-    speed_kmh: float = 5.0,
-    field_efficiency: float = 0.8,
-    rolling_resistance: float = 0.1,
-    bn: float = 55.0,
-    slip: float = 0.2,
-    gradient_deg: float = 1.0,
-    drag_coefficient: float = 0.9,
-    frontal_area_m2: float = 2.0,
-    air_density_kg_m3: float = 1.225,
-    g_m_s2: float = 9.81,
+    soil_factor: float = SOIL_TEXTURE_FACTOR_CLAY_LOAM,
+    draft_correction: float = DRAFT_CORRECTION,
+    speed_kmh: float = FIELD_SPEED_KMH,
+    field_efficiency: float = FIELD_EFFICIENCY,
+    rolling_resistance: float = ROLLING_RESISTANCE_FIELD,
+    bn: float = MOTION_RESISTANCE_BN,
+    slip: float = SLIP,
+    gradient_deg: float = FIELD_GRADIENT_DEG,
+    drag_coefficient: float = DRAG_COEFFICIENT,
+    frontal_area_m2: float = FRONTAL_AREA_M2,
+    air_density_kg_m3: float = AIR_DENSITY_KG_M3,
+    g_m_s2: float = G_M_S2,
 ) -> FieldOperation:
     """Width, powers and work rate of one operation for one vehicle (SPEC §5; L2020 Eq. 9–13).
 
     ``width_rule``: ``"power_limited"`` uses :func:`power_limited_width_m`; ``"fixed"`` uses the listed width
-    (``spec.fixed_width_m``) and rejects P_field > P_V. Defaults mirror SPEC §5 / data/physics_defaults.yaml;
-    :func:`fleetsim.refdata.physics_defaults.field_constants` turns that file into these keywords.
+    (``spec.fixed_width_m``) and rejects P_field > P_V. The defaults are the study's constants of SPEC §5
+    (:mod:`fleetsim.physics.constants`); :func:`fleetsim.refdata.physics_defaults.field_constants` gives them as
+    these keywords.
 
     Parameters
     ----------
@@ -345,7 +364,7 @@ def soil_texture_factor(texture: str, factors: Mapping[str, float]) -> float:
     ----------
     texture : soil name as in data/soils.csv ("clay_loam", "loam", "sandy_loam"); case, spaces and hyphens for
         underscores are accepted ("Clay loam", "Clay-Loam")
-    factors : soil name → f_i [-], the ``soil_texture_factor`` table of data/physics_defaults.yaml
+    factors : soil name → f_i [-], e.g. :data:`fleetsim.physics.constants.SOIL_TEXTURE_FACTOR`
         (:func:`fleetsim.refdata.physics_defaults.soil_texture_factors`)
 
     Raises

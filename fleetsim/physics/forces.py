@@ -12,6 +12,18 @@ import math
 import numpy as np
 import numpy.typing as npt
 
+from fleetsim.physics.constants import (
+    AIR_DENSITY_KG_M3,
+    DRAG_COEFFICIENT,
+    FIELD_GRADIENT_DEG,
+    FRONTAL_AREA_M2,
+    G_M_S2,
+    MOTION_RESISTANCE_BN,
+    ROLLING_RESISTANCE_FIELD,
+    ROLLING_RESISTANCE_ROAD,
+    SLIP,
+)
+
 ArrayLike = npt.ArrayLike
 FloatOrArray = float | np.ndarray
 
@@ -60,11 +72,11 @@ def road_resistance_force_n(
     mass_kg: float,
     speed_kmh: float,
     *,
-    rolling_resistance: float = 0.1,
-    drag_coefficient: float = 0.9,
-    frontal_area_m2: float = 2.0,
-    air_density_kg_m3: float = 1.225,
-    g_m_s2: float = 9.81,
+    rolling_resistance: float = ROLLING_RESISTANCE_ROAD,
+    drag_coefficient: float = DRAG_COEFFICIENT,
+    frontal_area_m2: float = FRONTAL_AREA_M2,
+    air_density_kg_m3: float = AIR_DENSITY_KG_M3,
+    g_m_s2: float = G_M_S2,
 ) -> float:
     """Resistance of the road at a constant speed, F_rr + F_drag = C_rr m g + ½ ρ C_D A v² [N] (L2020 Eq. 7–8).
 
@@ -90,14 +102,14 @@ def no_task_force_n(
     mass_kg: ArrayLike,
     speed_kmh: ArrayLike,
     *,
-    rolling_resistance: float = 0.1,
-    bn: float = 55.0,
-    slip: float = 0.2,
-    gradient_deg: float = 1.0,
-    drag_coefficient: float = 0.9,
-    frontal_area_m2: float = 2.0,
-    air_density_kg_m3: float = 1.225,
-    g_m_s2: float = 9.81,
+    rolling_resistance: float = ROLLING_RESISTANCE_FIELD,
+    bn: float = MOTION_RESISTANCE_BN,
+    slip: float = SLIP,
+    gradient_deg: float = FIELD_GRADIENT_DEG,
+    drag_coefficient: float = DRAG_COEFFICIENT,
+    frontal_area_m2: float = FRONTAL_AREA_M2,
+    air_density_kg_m3: float = AIR_DENSITY_KG_M3,
+    g_m_s2: float = G_M_S2,
 ) -> FloatOrArray:
     """Force on the vehicle in the field besides the implement, F_nt [N] (L2020 Eq. 10 without F_D, Eq. 12).
 

@@ -16,6 +16,16 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from fleetsim.physics.constants import (
+    ACCEL_TIME_H,
+    AIR_DENSITY_KG_M3,
+    DRAG_COEFFICIENT,
+    FRONTAL_AREA_M2,
+    G_M_S2,
+    MASS_KG,
+    ROAD_CRUISE_SPEED_KMH,
+    ROLLING_RESISTANCE_ROAD,
+)
 from fleetsim.physics.forces import KMH_PER_M_S, road_resistance_force_n
 
 ArrayLike = npt.ArrayLike
@@ -31,7 +41,7 @@ def _out(x: np.ndarray | float) -> FloatOrArray:
 
 
 def speed_profile(
-    distance_km: ArrayLike, cruise_speed_kmh: float = 35.0, accel_time_h: float = 1.0 / 60.0
+    distance_km: ArrayLike, cruise_speed_kmh: float = ROAD_CRUISE_SPEED_KMH, accel_time_h: float = ACCEL_TIME_H
 ) -> tuple[FloatOrArray, FloatOrArray, FloatOrArray]:
     """Peak speed, duration of each ramp and cruise time of a one-way trip (SPEC §6).
 
@@ -61,7 +71,7 @@ def speed_profile(
 
 
 def trip_time_h(
-    distance_km: ArrayLike, cruise_speed_kmh: float = 35.0, accel_time_h: float = 1.0 / 60.0
+    distance_km: ArrayLike, cruise_speed_kmh: float = ROAD_CRUISE_SPEED_KMH, accel_time_h: float = ACCEL_TIME_H
 ) -> FloatOrArray:
     """Duration of a one-way road trip [h] (SPEC §6, L2020 §2.5.1).
 
@@ -78,7 +88,7 @@ def trip_time_h(
 
 
 def average_road_speed_kmh(
-    distance_km: ArrayLike, cruise_speed_kmh: float = 35.0, accel_time_h: float = 1.0 / 60.0
+    distance_km: ArrayLike, cruise_speed_kmh: float = ROAD_CRUISE_SPEED_KMH, accel_time_h: float = ACCEL_TIME_H
 ) -> FloatOrArray:
     """Average road speed S_road = D / T [km/h] (L2020 Table A.1: 22.1 km/h at 1 km, 33.1 km/h at 10 km).
 
@@ -97,15 +107,15 @@ def average_road_speed_kmh(
 
 def trip_wheel_energy_kwh(
     distance_km: ArrayLike,
-    mass_kg: ArrayLike = 3200.0,
+    mass_kg: ArrayLike = MASS_KG,
     *,
-    cruise_speed_kmh: float = 35.0,
-    accel_time_h: float = 1.0 / 60.0,
-    rolling_resistance: float = 0.1,
-    drag_coefficient: float = 0.9,
-    frontal_area_m2: float = 2.0,
-    air_density_kg_m3: float = 1.225,
-    g_m_s2: float = 9.81,
+    cruise_speed_kmh: float = ROAD_CRUISE_SPEED_KMH,
+    accel_time_h: float = ACCEL_TIME_H,
+    rolling_resistance: float = ROLLING_RESISTANCE_ROAD,
+    drag_coefficient: float = DRAG_COEFFICIENT,
+    frontal_area_m2: float = FRONTAL_AREA_M2,
+    air_density_kg_m3: float = AIR_DENSITY_KG_M3,
+    g_m_s2: float = G_M_S2,
 ) -> FloatOrArray:
     """Energy at the wheels of a one-way road trip, E_road = ∫ max(0, F_road) v dt [kWh] (L2020 Eq. 4–8).
 
@@ -192,15 +202,15 @@ class RoadTrip:
 
 def road_trip(
     distance_km: float,
-    mass_kg: float = 3200.0,
+    mass_kg: float = MASS_KG,
     *,
-    cruise_speed_kmh: float = 35.0,
-    accel_time_h: float = 1.0 / 60.0,
-    rolling_resistance: float = 0.1,
-    drag_coefficient: float = 0.9,
-    frontal_area_m2: float = 2.0,
-    air_density_kg_m3: float = 1.225,
-    g_m_s2: float = 9.81,
+    cruise_speed_kmh: float = ROAD_CRUISE_SPEED_KMH,
+    accel_time_h: float = ACCEL_TIME_H,
+    rolling_resistance: float = ROLLING_RESISTANCE_ROAD,
+    drag_coefficient: float = DRAG_COEFFICIENT,
+    frontal_area_m2: float = FRONTAL_AREA_M2,
+    air_density_kg_m3: float = AIR_DENSITY_KG_M3,
+    g_m_s2: float = G_M_S2,
 ) -> RoadTrip:
     """Time and wheel energy of one one-way trip as a :class:`RoadTrip`; arguments as :func:`trip_wheel_energy_kwh`."""
     energy = trip_wheel_energy_kwh(
@@ -229,6 +239,9 @@ def authors_road_speed_kmh(accel_distance_km: float = 0.29, accel_time_h: float 
     Meant as "accelerate, cruise at 35 km/h, brake", it never sees 35 km/h: its fixed point solves
     v = D / ((D − 2 d_a)/v + t_a), i.e. v t_a = 2 d_a, so v* = 2 d_a / t_a = 17.4 km/h whatever the distance D.
 
+    The simulation passes both from the authors' model constants (``road_accel_distance_km``,
+    ``road_accel_time_h`` of ``data/lagnelov2020_model.yaml``); the defaults repeat those two values.
+
     Parameters
     ----------
     accel_distance_km : d_a [km]
@@ -239,14 +252,14 @@ def authors_road_speed_kmh(accel_distance_km: float = 0.29, accel_time_h: float 
 
 def constant_speed_trip(
     distance_km: float,
-    mass_kg: float = 3200.0,
+    mass_kg: float = MASS_KG,
     *,
     speed_kmh: float,
-    rolling_resistance: float = 0.1,
-    drag_coefficient: float = 0.9,
-    frontal_area_m2: float = 2.0,
-    air_density_kg_m3: float = 1.225,
-    g_m_s2: float = 9.81,
+    rolling_resistance: float = ROLLING_RESISTANCE_ROAD,
+    drag_coefficient: float = DRAG_COEFFICIENT,
+    frontal_area_m2: float = FRONTAL_AREA_M2,
+    air_density_kg_m3: float = AIR_DENSITY_KG_M3,
+    g_m_s2: float = G_M_S2,
 ) -> RoadTrip:
     """A one-way trip at one constant speed (the authors' transport, system_1727 and system_122) [h, kWh].
 

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fleetsim.exceptions import ConfigError, WaterBalanceError
+from fleetsim.physics.constants import ET_CROP_STAGE, ET_K_G, ET_K_W_DRY, ET_K_W_WET, SOIL_SUBSTEPS_PER_HOUR
 from fleetsim.physics.soil_fluxes import (
     DAYS_PER_THORNTHWAITE_MONTH,
     HOURS_PER_DAY,
@@ -105,13 +106,13 @@ def soil_water_balance(
     heat_index: float,
     soil: SoilParameters,
     *,
-    substeps_per_hour: int = 20,
+    substeps_per_hour: int = SOIL_SUBSTEPS_PER_HOUR,
     initial_moisture_mm: float | str | None = None,
     negative_temperature_et: NegativeTemperatureEt = "zero",
-    k_g: float = 0.5,
-    crop_stage: float = 15.0,
-    k_w_wet: float = 0.5,
-    k_w_dry: float = 1.6,
+    k_g: float = ET_K_G,
+    crop_stage: float = ET_CROP_STAGE,
+    k_w_wet: float = ET_K_W_WET,
+    k_w_dry: float = ET_K_W_DRY,
 ) -> SoilWaterBalance:
     """Run the season's soil water balance hour by hour (L2020 Eq. 3 as SPEC §4.3 specifies it).
 

@@ -13,6 +13,7 @@ from typing import Literal
 import numpy as np
 
 from fleetsim.exceptions import ConfigError, PhysicsError
+from fleetsim.physics.constants import ET_CROP_STAGE, ET_K_G, ET_K_W_DRY, ET_K_W_WET
 from fleetsim.physics.soil_parameters import DEFAULT_DEPTH_MM, SoilParameters
 
 NegativeTemperatureEt = Literal["zero", "signed"]
@@ -156,7 +157,7 @@ def thornthwaite_potential_et_mm_per_month(
     return np.sign(x) * magnitude
 
 
-def crop_stage_factor(crop_stage: float = 15.0) -> float:
+def crop_stage_factor(crop_stage: float = ET_CROP_STAGE) -> float:
     """Crop factor K_s = 1 − 0.005 × crop stage [-] (SPEC §4.3: stage 15 → 0.925)."""
     return 1.0 - KS_SLOPE_PER_STAGE * crop_stage
 
@@ -182,7 +183,7 @@ def moisture_factor(moisture_mm: np.ndarray | float, soil: SoilParameters) -> np
 
 
 def wetness_factor(
-    precipitation_mm_per_h: np.ndarray | float, *, k_w_wet: float = 0.5, k_w_dry: float = 1.6
+    precipitation_mm_per_h: np.ndarray | float, *, k_w_wet: float = ET_K_W_WET, k_w_dry: float = ET_K_W_DRY
 ) -> np.ndarray:
     """Weather factor of ET, K_w [-] (SPEC §4.3): ``k_w_wet`` (0.5) in an hour with precipitation, else ``k_w_dry``
     (1.6)."""
@@ -196,10 +197,10 @@ def evapotranspiration_mm_per_h(
     precipitation_mm_per_h: np.ndarray | float,
     soil: SoilParameters,
     *,
-    k_g: float = 0.5,
-    crop_stage: float = 15.0,
-    k_w_wet: float = 0.5,
-    k_w_dry: float = 1.6,
+    k_g: float = ET_K_G,
+    crop_stage: float = ET_CROP_STAGE,
+    k_w_wet: float = ET_K_W_WET,
+    k_w_dry: float = ET_K_W_DRY,
 ) -> np.ndarray:
     """Evapotranspiration Q_e in an hour (SPEC §4.3; Nilsson & Bernesson 2009, the Q_e of L2020 Eq. 3).
 

@@ -10,6 +10,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from fleetsim.physics.constants import SOIL_DEPTH_MM
+
 #: Columns of the soil table, in order; ``depth_mm`` may be omitted (then :data:`DEFAULT_DEPTH_MM`).
 SOIL_COLUMNS: tuple[str, ...] = (
     "name",
@@ -23,8 +25,9 @@ SOIL_COLUMNS: tuple[str, ...] = (
     "depth_mm",
 )
 
-#: Depth of the uniform top layer the balance describes [mm] (SPEC §4.3).
-DEFAULT_DEPTH_MM = 300.0
+#: Depth of the uniform top layer the balance describes [mm] (SPEC §4.3;
+#: :data:`~fleetsim.physics.constants.SOIL_DEPTH_MM`).
+DEFAULT_DEPTH_MM = SOIL_DEPTH_MM
 
 
 @dataclass(frozen=True)

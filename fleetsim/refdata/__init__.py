@@ -2,7 +2,8 @@
 
 - :mod:`~fleetsim.refdata.soils` — ``data/soils.csv`` (SPEC §4.3);
 - :mod:`~fleetsim.refdata.implements` — ``data/implements/*.csv`` (SPEC §5);
-- :mod:`~fleetsim.refdata.physics_defaults` — ``data/physics_defaults.yaml`` (SPEC §5–§8);
+- :mod:`~fleetsim.refdata.physics_defaults` — the constants of :mod:`fleetsim.physics.constants` by key (SPEC §5–§8;
+  no file);
 - :mod:`~fleetsim.refdata.series_hybrid` and :mod:`~fleetsim.refdata.table4` — the series hybrid's parameters and
   duty cycles (SPEC §12).
 

@@ -10,16 +10,18 @@ from fleetsim.physics.battery import ageing_coefficient_set, capacity_factor, co
 
 def test_coefficient_set_by_charger_to_battery_ratio():
     # start_function.m C_rate: P_C / E_R < 0.5 → 1, < 2 → 2, else 3
-    assert ageing_coefficient_set(10, 50) == 1
-    assert ageing_coefficient_set(25, 50) == 2  # 0.5 is the second set
-    assert ageing_coefficient_set(50, 50) == 2
-    assert ageing_coefficient_set(100, 50) == 3  # 2.0 is the third
-    assert ageing_coefficient_set(100, 25) == 3
+    limits = authors_constants()["ageing_c_rate_limits"]
+    assert tuple(limits) == (0.5, 2.0)
+    assert ageing_coefficient_set(10, 50, limits) == 1
+    assert ageing_coefficient_set(25, 50, limits) == 2  # 0.5 is the second set
+    assert ageing_coefficient_set(50, 50, limits) == 2
+    assert ageing_coefficient_set(100, 50, limits) == 3  # 2.0 is the third
+    assert ageing_coefficient_set(100, 25, limits) == 3
 
 
 def test_capacity_factor_is_the_cubic_capped_at_one():
     table = authors_constants()["ageing_coefficients"]
-    k = coefficients_for(table, 50, 50)
+    k = coefficients_for(table, 50, 50, authors_constants()["ageing_c_rate_limits"])
     assert k == (-3.37e-12, 2.77e-8, -9.6e-5, 0.9655)
     assert capacity_factor(0, k) == pytest.approx(0.9655)
     c = 1000.0

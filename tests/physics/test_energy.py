@@ -6,7 +6,6 @@ Tolerances: printed values are met within ±0.5 in their last printed digit (31.
 
 from __future__ import annotations
 
-import inspect
 import math
 
 import numpy as np
@@ -15,7 +14,6 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fleetsim.exceptions import PhysicsError
-from fleetsim.physics import energy
 from fleetsim.physics.energy import (
     battery_energy_for_wheel_kwh,
     battery_wheel_energy_kwh,
@@ -31,7 +29,6 @@ from fleetsim.physics.energy import (
     refuel_time_h,
     wheel_energy_from_battery_kwh,
 )
-from fleetsim.refdata.physics_defaults import load_physics_defaults
 
 HAND = dict(rel=1e-9)
 
@@ -139,25 +136,3 @@ def test_battery_conversions_are_inverse(wheel_kwh: float, eta_b: float, eta_m: 
     assert battery >= wheel_kwh
     assert wheel_energy_from_battery_kwh(battery, eta_b, eta_m, eta_t) == pytest.approx(wheel_kwh, rel=1e-12,
                                                                                         abs=1e-12)
-
-
-def test_keyword_defaults_mirror_physics_defaults_yaml() -> None:
-    d = load_physics_defaults()
-    expected = {
-        "soc_min": d["soc_min"], "soc_max": d["soc_max"], "battery_efficiency": d["battery_efficiency"],
-        "motor_efficiency": d["motor_efficiency"], "transmission_efficiency": d["transmission_efficiency"],
-        "tank_l": d["diesel_tank_l"], "density_kg_per_l": d["diesel_density_kg_per_l"],
-        "net_calorific_value_mj_per_kg": d["diesel_net_calorific_value_mj_per_kg"],
-        "engine_efficiency": d["diesel_engine_efficiency"], "flow_l_per_min": d["pump_flow_l_per_min"],
-        "charger_efficiency": d["charger_efficiency"], "vehicle_power_kw": d["vehicle_power_kw"],
-    }
-    checked = 0
-    for name in dir(energy):
-        function = getattr(energy, name)
-        if not inspect.isfunction(function) or function.__module__ != energy.__name__ or name.startswith("_"):
-            continue
-        for keyword, parameter in inspect.signature(function).parameters.items():
-            if keyword in expected and parameter.default is not inspect.Parameter.empty:
-                assert parameter.default == expected[keyword], (name, keyword)
-                checked += 1
-    assert checked >= 20

@@ -7,7 +7,6 @@ relative (floating point only).
 
 from __future__ import annotations
 
-import inspect
 import math
 
 import numpy as np
@@ -16,7 +15,6 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fleetsim.exceptions import PhysicsError
-from fleetsim.physics import fieldwork as fw
 from fleetsim.physics.fieldwork import (
     ImplementSpec,
     asae_draft_n,
@@ -29,7 +27,7 @@ from fleetsim.physics.fieldwork import (
 )
 from fleetsim.physics.forces import no_task_force_n, no_task_power_kw
 from fleetsim.refdata.implements import LAGNELOV2020_TABLE_A2_IMPLEMENTS, LAGNELOV_MODEL_IMPLEMENTS, load_implements
-from fleetsim.refdata.physics_defaults import field_constants, load_physics_defaults, soil_texture_factors
+from fleetsim.refdata.physics_defaults import soil_texture_factors
 
 HAND = dict(rel=1e-9)
 
@@ -248,17 +246,3 @@ def test_soil_texture_factors() -> None:
     assert soil_texture_factor("sandy loam", factors) == 0.65
     with pytest.raises(KeyError, match="clay_loam"):
         soil_texture_factor("peat", factors)
-
-
-def test_keyword_defaults_mirror_physics_defaults_yaml() -> None:
-    defaults = load_physics_defaults()
-    constants = field_constants(defaults)
-    signature = inspect.signature(field_operation).parameters
-    for keyword, value in constants.items():
-        assert signature[keyword].default == value, keyword
-    nt_signature = inspect.signature(no_task_force_n).parameters
-    for keyword in ("rolling_resistance", "bn", "slip", "gradient_deg", "drag_coefficient", "frontal_area_m2",
-                    "air_density_kg_m3", "g_m_s2"):
-        assert nt_signature[keyword].default == constants[keyword], keyword
-    assert fw.DEFAULT_TOOL_SPACING_M == defaults["tool_spacing_m"]
-    assert signature["draft_correction"].default == defaults["draft_correction"]

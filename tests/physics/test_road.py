@@ -8,7 +8,6 @@ numerical integration are checked to 1e-9 and 1e-7 relative.
 
 from __future__ import annotations
 
-import inspect
 import math
 
 import numpy as np
@@ -165,16 +164,6 @@ def test_road_trip_helper() -> None:
     assert trip.average_speed_kmh == pytest.approx(average_road_speed_kmh(6.0), **HAND)
     with pytest.raises(AttributeError):
         trip.time_h = 1.0  # type: ignore[misc]
-
-
-def test_keyword_defaults_mirror_physics_defaults_yaml() -> None:
-    constants = road_constants(load_physics_defaults())
-    for function in (trip_wheel_energy_kwh, road_trip):
-        parameters = inspect.signature(function).parameters
-        for keyword, value in constants.items():
-            assert parameters[keyword].default == pytest.approx(value, **HAND), (function.__name__, keyword)
-        assert parameters["mass_kg"].default == load_physics_defaults()["mass_kg"]
-    assert inspect.signature(trip_time_h).parameters["cruise_speed_kmh"].default == constants["cruise_speed_kmh"]
 
 
 def test_road_constants_reject_a_gradient() -> None:

@@ -14,6 +14,7 @@ import numpy as np
 
 from fleetsim.config.schema import FarmSpec, PeriodSpec, SlotSpec, VehicleSpec
 from fleetsim.inputs.fieldwork import farm_implements, field_operations
+from fleetsim.physics.constants import G_M_S2
 from fleetsim.physics.forces import force_power_kw, road_resistance_force_n
 from fleetsim.physics.noise import ar1_standardised
 from fleetsim.powertrain.series_hybrid.model import DutyCycle, default_parameters
@@ -64,7 +65,7 @@ def reference_farm() -> FarmSpec:
     )
 
 
-def road_load_kw(farm: FarmSpec, vehicle: VehicleSpec, g_m_s2: float = 9.81) -> float:
+def road_load_kw(farm: FarmSpec, vehicle: VehicleSpec, g_m_s2: float = G_M_S2) -> float:
     """Wheel power of road transport at the cruise speed, (C_rr m g + ½ ρ v² C_D A) v [kW] (L2020 Eq. 4–8).
 
     31.5 kW for 3200 kg at 35 km/h with the SPEC §6 constants (3139 N rolling + 104 N drag).
