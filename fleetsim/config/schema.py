@@ -11,11 +11,12 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
+from fleetsim.physics.constants import SOIL_SUBSTEPS_PER_HOUR
 from fleetsim.refdata.physics_defaults import load_physics_defaults
 from fleetsim.refdata.series_hybrid import default_parameters as default_series_hybrid_parameters
 from fleetsim.refdata.series_hybrid import soc_grid_steps
 
-#: The physical constants of SPEC §5–§8 live in data/physics_defaults.yaml; the schema's defaults come from there.
+#: The physical constants of SPEC §5–§8 live once, in fleetsim.physics.constants; the schema's defaults come from there.
 _D = load_physics_defaults()
 
 # strict: a number in YAML, never true/false (pydantic would take true as 1) nor a quoted text
@@ -74,7 +75,7 @@ class PeriodSpec(Spec):
 class SoilModelSpec(Spec):
     """Parameters of the soil water balance (SPEC §4.3)."""
 
-    substeps_per_hour: Annotated[int, Field(ge=1, le=3600, strict=True)] = 20
+    substeps_per_hour: Annotated[int, Field(ge=1, le=3600, strict=True)] = SOIL_SUBSTEPS_PER_HOUR
     initial_moisture: Literal["field_capacity"] | NonNegativeFloat = "field_capacity"
     negative_temperature_et: Literal["zero", "signed"] = "zero"
     #: factor on the soil's K_SAT (the 2023 model's compaction: 0.26 under vehicles over 5000 kg) [-]

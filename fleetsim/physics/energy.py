@@ -91,6 +91,20 @@ def battery_wheel_energy_kwh(
     return wheel_energy_from_battery_kwh(window_kwh, battery_efficiency, motor_efficiency, transmission_efficiency)
 
 
+def battery_chain_efficiency(
+    battery_efficiency: float = BATTERY_EFFICIENCY,
+    motor_efficiency: float = MOTOR_EFFICIENCY,
+    transmission_efficiency: float = TRANSMISSION_EFFICIENCY,
+) -> float:
+    """Battery energy to wheel energy, η_b η_m η_t [-] (L2020 Eq. 2, SPEC §7): 0.97 × 0.95 × 0.85 = 0.783.
+
+    Parameters
+    ----------
+    battery_efficiency, motor_efficiency, transmission_efficiency : η_b, η_m, η_t [decimal]
+    """
+    return battery_efficiency * motor_efficiency * transmission_efficiency
+
+
 def wheel_energy_from_battery_kwh(
     battery_kwh: ArrayLike,
     battery_efficiency: float = BATTERY_EFFICIENCY,
@@ -104,7 +118,7 @@ def wheel_energy_from_battery_kwh(
     battery_kwh : battery energy drawn, on the rated-energy scale [kWh]
     battery_efficiency, motor_efficiency, transmission_efficiency : η_b, η_m, η_t [decimal]
     """
-    eta = battery_efficiency * motor_efficiency * transmission_efficiency
+    eta = battery_chain_efficiency(battery_efficiency, motor_efficiency, transmission_efficiency)
     return _out(np.asarray(battery_kwh, dtype=float) * eta)
 
 
@@ -123,7 +137,7 @@ def battery_energy_for_wheel_kwh(
     wheel_kwh : energy at the wheels [kWh]
     battery_efficiency, motor_efficiency, transmission_efficiency : η_b, η_m, η_t [decimal]
     """
-    eta = battery_efficiency * motor_efficiency * transmission_efficiency
+    eta = battery_chain_efficiency(battery_efficiency, motor_efficiency, transmission_efficiency)
     return _out(np.asarray(wheel_kwh, dtype=float) / eta)
 
 
@@ -144,6 +158,20 @@ def diesel_energy_per_litre_kwh(
     net_calorific_value_mj_per_kg : net calorific value H [MJ/kg]
     """
     return density_kg_per_l * net_calorific_value_mj_per_kg / MJ_PER_KWH
+
+
+def diesel_chain_efficiency(
+    engine_efficiency: float = DIESEL_ENGINE_EFFICIENCY,
+    transmission_efficiency: float = TRANSMISSION_EFFICIENCY,
+) -> float:
+    """Fuel energy to wheel energy, η_engine η_transmission [-] (L2020 §2.8, SPEC §7): 0.30 × 0.85 = 0.255.
+
+    Parameters
+    ----------
+    engine_efficiency : η_engine (constant) [decimal]
+    transmission_efficiency : η_transmission [decimal]
+    """
+    return engine_efficiency * transmission_efficiency
 
 
 def diesel_tank_energy_kwh(
@@ -200,7 +228,8 @@ def diesel_litres_for_wheel_kwh(
         as :func:`diesel_wheel_energy_kwh`
     """
     per_litre_kwh = diesel_energy_per_litre_kwh(density_kg_per_l, net_calorific_value_mj_per_kg)
-    return _out(np.asarray(wheel_kwh, dtype=float) / (engine_efficiency * transmission_efficiency) / per_litre_kwh)
+    chain = diesel_chain_efficiency(engine_efficiency, transmission_efficiency)
+    return _out(np.asarray(wheel_kwh, dtype=float) / chain / per_litre_kwh)
 
 
 def pump_power_kw(

@@ -5,9 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from fleetsim.config.schema import VehicleSpec
+from fleetsim.physics.energy import diesel_chain_efficiency, diesel_energy_per_litre_kwh
 from fleetsim.powertrain.base import Draw, LinearDraw, Store
-
-MJ_PER_KWH = 3.6
 
 
 @dataclass(frozen=True)
@@ -25,8 +24,8 @@ class Diesel:
         assert d is not None
         return cls(
             tank_l=d.tank_l,
-            kwh_per_l=d.density_kg_per_l * d.net_calorific_value_mj_per_kg / MJ_PER_KWH,
-            chain_efficiency=d.engine_efficiency * vehicle.transmission_efficiency,
+            kwh_per_l=diesel_energy_per_litre_kwh(d.density_kg_per_l, d.net_calorific_value_mj_per_kg),
+            chain_efficiency=diesel_chain_efficiency(d.engine_efficiency, vehicle.transmission_efficiency),
         )
 
     @property

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from fleetsim.config.schema import VehicleSpec
+from fleetsim.physics.energy import battery_chain_efficiency
 from fleetsim.powertrain.base import Draw, LinearDraw, Store
 
 
@@ -31,7 +32,7 @@ class BatteryElectric:
         if battery_run == "eq2_window":
             chain = b.battery_efficiency
         else:
-            chain = b.battery_efficiency * b.motor_efficiency * vehicle.transmission_efficiency
+            chain = battery_chain_efficiency(b.battery_efficiency, b.motor_efficiency, vehicle.transmission_efficiency)
         return cls(rated_kwh=b.rated_kwh, soc_min=b.soc_min, soc_max=b.soc_max, chain_efficiency=chain)
 
     @property

@@ -136,3 +136,18 @@ def test_battery_conversions_are_inverse(wheel_kwh: float, eta_b: float, eta_m: 
     assert battery >= wheel_kwh
     assert wheel_energy_from_battery_kwh(battery, eta_b, eta_m, eta_t) == pytest.approx(wheel_kwh, rel=1e-12,
                                                                                         abs=1e-12)
+
+
+def test_the_powertrains_take_their_chain_efficiencies_from_physics() -> None:
+    # one source for L2020 Eq. 2's chain and the diesel chain: the DES's powertrains build theirs with these
+    from fleetsim.config.schema import VehicleSpec
+    from fleetsim.physics.energy import battery_chain_efficiency, diesel_chain_efficiency, diesel_energy_per_litre_kwh
+    from fleetsim.powertrain.diesel import Diesel
+    from fleetsim.powertrain.electric import BatteryElectric
+
+    assert battery_chain_efficiency() == 0.97 * 0.95 * 0.85
+    assert diesel_chain_efficiency() == 0.30 * 0.85
+    electric = BatteryElectric.from_spec(VehicleSpec(powertrain="battery_electric"))
+    assert electric.chain_efficiency == battery_chain_efficiency()
+    diesel = Diesel.from_spec(VehicleSpec(powertrain="diesel"))
+    assert (diesel.chain_efficiency, diesel.kwh_per_l) == (diesel_chain_efficiency(), diesel_energy_per_litre_kwh())

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 
+from fleetsim.physics.energy import MJ_PER_KWH
 from fleetsim.powertrain.series_hybrid.costs import (
     battery_volume_m3,
     electric_j_components_eur,
@@ -15,8 +16,6 @@ from fleetsim.powertrain.series_hybrid.costs import (
     traditional_j_components_eur,
 )
 from fleetsim.powertrain.series_hybrid.model import SeriesHybridParameters, default_parameters
-
-MJ_PER_KWH: float = 3.6
 
 
 def electric_energy_kwh(
