@@ -12,10 +12,10 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 from fleetsim.config.schema import FarmSpec, VehicleSpec
-from fleetsim.exceptions import ConfigError
 from fleetsim.powertrain.base import Powertrain
 from fleetsim.powertrain.diesel import Diesel
 from fleetsim.powertrain.electric import BatteryElectric
+from fleetsim.registry import Registry
 
 
 @dataclass(frozen=True)
@@ -59,11 +59,10 @@ def _series_hybrid(vehicle: VehicleSpec, context: PowertrainContext) -> Powertra
 
 
 #: The factories by the spec's ``powertrain`` kind (``VehicleSpec.powertrain``).
-POWERTRAINS: dict[str, PowertrainFactory] = {
-    "battery_electric": _battery_electric,
-    "diesel": _diesel,
-    "series_hybrid": _series_hybrid,
-}
+POWERTRAINS: Registry[PowertrainFactory] = Registry("VehicleSpec", "powertrain")
+POWERTRAINS.add("battery_electric", _battery_electric)
+POWERTRAINS.add("diesel", _diesel)
+POWERTRAINS.add("series_hybrid", _series_hybrid)
 
 
 def register_powertrain(kind: str, factory: PowertrainFactory) -> None:
@@ -74,9 +73,7 @@ def register_powertrain(kind: str, factory: PowertrainFactory) -> None:
     ValueError
         If ``kind`` is already registered (a plug-in never silently replaces a built-in).
     """
-    if kind in POWERTRAINS:
-        raise ValueError(f"powertrain kind {kind!r} is already registered")
-    POWERTRAINS[kind] = factory
+    POWERTRAINS.add(kind, factory)
 
 
 def make_powertrain(
@@ -93,7 +90,4 @@ def make_powertrain(
     ConfigError
         If no factory is registered for the kind (the message lists the known kinds).
     """
-    factory = POWERTRAINS.get(vehicle.powertrain)
-    if factory is None:
-        raise ConfigError("VehicleSpec", "powertrain", vehicle.powertrain, f"one of {sorted(POWERTRAINS)}")
-    return factory(vehicle, PowertrainContext(farm, draft_factors, battery_run))
+    return POWERTRAINS.lookup(vehicle.powertrain)(vehicle, PowertrainContext(farm, draft_factors, battery_run))

@@ -20,7 +20,7 @@ from typing import Any, Protocol, runtime_checkable
 
 from fleetsim.config.model import ModelOptions
 from fleetsim.config.schema import ChargingSpec, SystemSpec
-from fleetsim.exceptions import ConfigError
+from fleetsim.registry import Registry
 
 
 @runtime_checkable
@@ -43,18 +43,17 @@ class ChargingPolicy(Protocol):
 
 
 #: Policy classes by kind; each is built from the system's charging spec (``cls(spec)``).
-CHARGING_POLICIES: dict[str, Callable[[ChargingSpec], ChargingPolicy]] = {}
+CHARGING_POLICIES: Registry[Callable[[ChargingSpec], ChargingPolicy]] = Registry(
+    "SystemSpec", "charging.kind", reserved=("profile",))
 
 
 def register_charging_policy(kind: str) -> Callable[[type], type]:
-    """Class decorator: register a charging policy under ``kind`` (the value of a system's ``charging.kind``)."""
+    """Class decorator: register a charging policy under ``kind`` (the value of a system's ``charging.kind``); a
+    kind already registered, or ``profile``, raises ValueError (a plug-in never silently replaces a policy)."""
 
     def register(cls: type) -> type:
-        if kind in CHARGING_POLICIES or kind == "profile":  # a plug-in never silently replaces a policy
-            raise ValueError(f"charging policy kind {kind!r} is already registered")
         cls.kind = kind
-        CHARGING_POLICIES[kind] = cls
-        return cls
+        return CHARGING_POLICIES.add(kind, cls)
 
     return register
 
@@ -114,7 +113,4 @@ def charging_kind(system: SystemSpec, model: ModelOptions) -> str:
 def make_charging_policy(system: SystemSpec, model: ModelOptions) -> ChargingPolicy:
     """The charging policy object of ``system`` under ``model`` (:func:`charging_kind`)."""
     kind = charging_kind(system, model)
-    cls = CHARGING_POLICIES.get(kind)
-    if cls is None:
-        raise ConfigError("SystemSpec", "charging.kind", kind, f"one of {sorted(CHARGING_POLICIES)} or 'profile'")
-    return cls(system.charging)
+    return CHARGING_POLICIES.lookup(kind)(system.charging)

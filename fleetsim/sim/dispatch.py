@@ -17,7 +17,7 @@ from typing import Any, Protocol, runtime_checkable
 
 import simpy
 
-from fleetsim.exceptions import ConfigError
+from fleetsim.registry import Registry
 from fleetsim.sim.tasks import FieldTask
 
 
@@ -63,25 +63,13 @@ class Period:
 DispatchFactory = Callable[..., Dispatch]
 
 #: Dispatch policies by the ``SystemSpec.dispatch`` kind.
-DISPATCH_POLICIES: dict[str, DispatchFactory] = {}
+DISPATCH_POLICIES: Registry[DispatchFactory] = Registry("SystemSpec", "dispatch")
 
 
 def register_dispatch(kind: str) -> Callable[[type], type]:
-    """Class decorator: register a dispatch policy (``cls(env, periods, *, carry_over)``) under ``kind``.
-
-    Raises
-    ------
-    ValueError
-        If ``kind`` is already registered (a plug-in never silently replaces a built-in).
-    """
-
-    def register(cls: type) -> type:
-        if kind in DISPATCH_POLICIES:
-            raise ValueError(f"dispatch kind {kind!r} is already registered")
-        DISPATCH_POLICIES[kind] = cls
-        return cls
-
-    return register
+    """Class decorator: register a dispatch policy (``cls(env, periods, *, carry_over)``) under ``kind``; a kind
+    already registered raises ValueError (a plug-in never silently replaces a built-in)."""
+    return DISPATCH_POLICIES.register(kind)
 
 
 def make_dispatch(kind: str, env: simpy.Environment, periods: list[Period], *, carry_over: bool = False) -> Dispatch:
@@ -92,10 +80,7 @@ def make_dispatch(kind: str, env: simpy.Environment, periods: list[Period], *, c
     ConfigError
         If no policy is registered for the kind (the message lists the known kinds).
     """
-    factory = DISPATCH_POLICIES.get(kind)
-    if factory is None:
-        raise ConfigError("SystemSpec", "dispatch", kind, f"one of {sorted(DISPATCH_POLICIES)}")
-    return factory(env, periods, carry_over=carry_over)
+    return DISPATCH_POLICIES.lookup(kind)(env, periods, carry_over=carry_over)
 
 
 @register_dispatch("slot_then_field")

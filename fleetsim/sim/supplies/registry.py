@@ -11,29 +11,17 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-from fleetsim.exceptions import ConfigError
+from fleetsim.registry import Registry
 from fleetsim.sim.supplies.base import Supply, SupplyContext
 
 #: Supply classes by the spec's ``kind``; each is built by its ``from_spec(spec, ctx)``.
-SUPPLIES: dict[str, Any] = {}
+SUPPLIES: Registry[Any] = Registry("SystemSpec", "energy_supply.kind")
 
 
 def register_supply(kind: str) -> Callable[[type], type]:
-    """Class decorator: register a supply class (with ``from_spec(spec, ctx)``) under the spec ``kind``.
-
-    Raises
-    ------
-    ValueError
-        If ``kind`` is already registered (a plug-in never silently replaces a built-in).
-    """
-
-    def register(cls: type) -> type:
-        if kind in SUPPLIES:
-            raise ValueError(f"energy supply kind {kind!r} is already registered")
-        SUPPLIES[kind] = cls
-        return cls
-
-    return register
+    """Class decorator: register a supply class (with ``from_spec(spec, ctx)``) under the spec ``kind``; a kind
+    already registered raises ValueError (a plug-in never silently replaces a built-in)."""
+    return SUPPLIES.register(kind)
 
 
 def make_supply(spec: Any, ctx: SupplyContext) -> Supply:
@@ -44,8 +32,4 @@ def make_supply(spec: Any, ctx: SupplyContext) -> Supply:
     ConfigError
         If no class is registered for the kind (the message lists the known kinds).
     """
-    kind = getattr(spec, "kind", None)
-    cls = SUPPLIES.get(kind)  # type: ignore[arg-type]
-    if cls is None:
-        raise ConfigError("SystemSpec", "energy_supply.kind", kind, f"one of {sorted(SUPPLIES)}")
-    return cls.from_spec(spec, ctx)
+    return SUPPLIES.lookup(getattr(spec, "kind", None)).from_spec(spec, ctx)  # type: ignore[arg-type]
