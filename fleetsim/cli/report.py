@@ -38,10 +38,10 @@ def _report(args: argparse.Namespace) -> int:
     from fleetsim.report import make_report
 
     out_dir: Path = args.dir
-    written = make_report(out_dir, formats=tuple(args.formats), progress=say)
+    written = make_report(out_dir, formats=tuple(args.formats), progress=say)  # a fleet or a sizing folder
     if not written and (out_dir / "configurations.parquet").exists() and not (out_dir / "runs.parquet").exists():
-        print(f"{out_dir}: series-hybrid sizing results; their figures are written by `fleetsim run` of that "
-              "experiment, nothing drawn here")
+        print(f"{out_dir}: series-hybrid sizing tables without summary.json (not a whole sizing results folder); "
+              "nothing drawn")
         return 0
     for path in written:
         print(path)

@@ -59,7 +59,7 @@ def run_command(args: argparse.Namespace) -> int:
         raise ConfigError("command line", "--scheduler", args.scheduler, "only with --executor dask")
 
     say = progress_lines(args.quiet)
-    say(f"reading {args.experiment}, its farm and weather, and planning the scenario-years …")
+    say(f"reading {args.experiment} and planning its work (the scenario-years, or the sizing's DP solves) …")
     from fleetsim.batch import Terminated, format_table, parse_seasons_option, plan_batch, run_batch
 
     seasons = parse_seasons_option(args.seasons) if args.seasons is not None else None

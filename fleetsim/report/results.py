@@ -374,7 +374,7 @@ def load_results(out_dir: Path) -> Results:
         if (out_dir / "configurations.parquet").exists():
             raise NotFleetResults(
                 f"{out_dir}: series-hybrid sizing results (configurations.parquet, no runs.parquet); "
-                "their figures are written by `fleetsim run` of that experiment, not by this report"
+                "not fleet results: `fleetsim report` draws their figures (fleetsim.report.make_report)"
             )
         raise ReportError(f"{out_dir}: no runs.parquet here, so no fleet results to report on")
     runs = _read_runs(runs_path)
