@@ -16,7 +16,7 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["Experiment", "Results", "__version__", "load_experiment", "run"]
 
 #: The names of fleetsim.api re-exported here.
-_API = frozenset({"Experiment", "Results", "load_experiment", "run"})
+_API = frozenset(__all__) - {"__version__"}
 
 
 def __getattr__(name: str) -> Any:

@@ -147,7 +147,6 @@ class Tractor(CarryOverRuns):
         env, vid = self.env, self.id
         next_task = self.dispatcher.next_task
         trips = self.trips
-        supply = self.supply
         while True:
             task = next_task(vid, env._now)
             wait = self._wait_before_run(task)
@@ -172,14 +171,7 @@ class Tractor(CarryOverRuns):
             else:
                 yield from self._field_run(task, trip, cap_h)
             if self.charging.when_to_leave(self, env._now):
-                # step (7), as _replenish, with the common booked half inline (one generator less per field run)
-                self._kept_store = False
-                booked = supply.book(self)
-                if booked is not None:
-                    yield booked[0]
-                    supply.finish(self, booked[1])
-                else:
-                    yield from supply.replenish(self)
+                yield from self._replenish()
             else:
                 self._kept_store = True
 

@@ -12,6 +12,7 @@ This ``__all__`` is the public surface the command line uses (``from fleetsim.we
 
 from __future__ import annotations
 
+import sys
 from typing import TYPE_CHECKING, Any
 
 from fleetsim.weather.season_labels import SEASONS_HELP, SEASONS_HINT
@@ -58,10 +59,8 @@ __all__ = [
 
 def __getattr__(name: str) -> Any:
     if name in _LAZY:
-        # plain imports, so that the import linter sees what the package exposes
-        from fleetsim.weather import dataset, generator, plausibility, smhi, stats, tables
+        # a plain import, so that the import linter sees what the package exposes
+        from fleetsim.weather import dataset, generator, plausibility, smhi, stats, tables  # noqa: F401
 
-        modules = {"dataset": dataset, "generator": generator, "plausibility": plausibility, "smhi": smhi,
-                   "stats": stats, "tables": tables}
-        return getattr(modules[_LAZY[name]], name)
+        return getattr(sys.modules[f"{__name__}.{_LAZY[name]}"], name)
     raise AttributeError(f"module 'fleetsim.weather' has no attribute {name!r}")

@@ -27,6 +27,13 @@ LINT = shutil.which("lint-imports")
 needs_linter = pytest.mark.skipif(LINT is None, reason="import-linter is not installed (pip install -e '.[test]')")
 
 
+def _copy_package(root: Path) -> Path:
+    """A copy of the package and its contracts under ``root``; returns the copied package folder."""
+    shutil.copytree(PACKAGE, root / "fleetsim", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copy(REPO / "pyproject.toml", root / "pyproject.toml")
+    return root / "fleetsim"
+
+
 def _lint(root: Path) -> subprocess.CompletedProcess[str]:
     env = {**os.environ, "PYTHONPATH": str(root)}
     return subprocess.run([LINT, "--no-cache", "--config", str(root / "pyproject.toml")], cwd=root, env=env,
@@ -52,9 +59,7 @@ LEAKS = [
 @needs_linter
 @pytest.mark.parametrize(("where", "statement", "named"), LEAKS, ids=[leak[0] for leak in LEAKS])
 def test_a_planted_leak_breaks_the_contracts(tmp_path: Path, where: str, statement: str, named: str) -> None:
-    shutil.copytree(PACKAGE, tmp_path / "fleetsim", ignore=shutil.ignore_patterns("__pycache__"))
-    shutil.copy(REPO / "pyproject.toml", tmp_path / "pyproject.toml")
-    target = tmp_path / "fleetsim" / where
+    target = _copy_package(tmp_path) / where
     target.write_text(target.read_text() + f"\n{statement}  # planted by the test\n")
     found = subprocess.run([sys.executable, "-c", "import fleetsim; print(fleetsim.__file__)"], cwd=tmp_path,
                            env={**os.environ, "PYTHONPATH": str(tmp_path)}, capture_output=True, text=True)
@@ -64,13 +69,10 @@ def test_a_planted_leak_breaks_the_contracts(tmp_path: Path, where: str, stateme
     assert named in result.stdout, result.stdout
 
 
+@needs_linter
 def test_a_planted_cycle_breaks_the_contracts(tmp_path: Path) -> None:
-    if LINT is None:
-        pytest.skip("import-linter is not installed")
-    shutil.copytree(PACKAGE, tmp_path / "fleetsim", ignore=shutil.ignore_patterns("__pycache__"))
-    shutil.copy(REPO / "pyproject.toml", tmp_path / "pyproject.toml")
     # weather.dataset is imported by the other weather modules; importing one of them back, even lazily, is a circle
-    target = tmp_path / "fleetsim" / "weather" / "dataset.py"
+    target = _copy_package(tmp_path) / "weather" / "dataset.py"
     target.write_text(target.read_text() + "\n\ndef _planted():\n    from fleetsim.weather import stats  # noqa\n")
     result = _lint(tmp_path)
     assert result.returncode != 0 and "No import circles" in result.stdout, result.stdout
