@@ -48,15 +48,18 @@ class CarryOverRuns:
         self._budget_kwh = capacity_kwh - trip.wheel_energy_kwh  # for the field work and the trip home
         self._book_road(trip.wheel_energy_kwh)
         task.register(op.work_rate_ha_per_h, start, leave, self.process)
+        # one timeout to the arrival home (the field work ends at the leave; from then on carry_to leaves the run
+        # alone); carry_to interrupts when it moves the arrival (an earlier leave, or a field with another trip)
+        home = trip
         while True:
+            self._home_h = self._leave + home.time_h
             try:
-                yield env.timeout_at(self._leave)
+                yield env.timeout_at(self._home_h)
                 break
-            except simpy.Interrupt:  # carry_to moved the leave earlier (the next task's power)
-                continue
-        home = self._book_segments(self._leave)
-        self._segs = []  # no longer out: carry_to leaves it alone (its state is transport since the leave)
-        yield env.timeout(home.time_h)
+            except simpy.Interrupt:
+                home = self.trips[self._last_worked().defn.field_n]
+        self._book_segments(self._leave)
+        self._segs = []
         self._book_road(home.wheel_energy_kwh)
 
     def _last_worked(self):
@@ -93,22 +96,23 @@ class CarryOverRuns:
         if limit < self._leave:
             self._leave = max(limit, seg_start)
             self.ledger.move_last(self.id, self._leave)
-            self.process.interrupt("energy for the trip home")
         segs.append([task, seg_start, self._leave])
         if task is not None and self._leave > seg_start:
             task.register(task.op.work_rate_ha_per_h, seg_start, self._leave, self.process)
+        if self._leave + self.trips[self._last_worked().defn.field_n].time_h != self._home_h:
+            self.process.interrupt("the arrival home moved")
         return True
 
-    def _book_segments(self, end_h: float) -> RoadTrip:
+    def _book_segments(self, end_h: float) -> None:
         """Book the field work of the run's segments up to ``end_h`` (area and energy per task; idle segments at
-        the power of the task worked last, no area); returns the trip home from the field worked last."""
+        the power of the task worked last, no area)."""
         account = self.account
         ops = account.wheel_field_kwh
-        for seg in self._segs:
-            t0, t1 = seg[1], min(seg[2], end_h)
+        for task, t0, t1 in self._segs:
+            if t1 > end_h:
+                t1 = end_h
             if t1 <= t0:
                 continue
-            task = seg[0]
             basis = task if task is not None else self._last_worked()
             wheel = basis.op.field_power_kw * (t1 - t0)
             operation = basis.defn.operation
@@ -117,4 +121,3 @@ class CarryOverRuns:
             if task is not None:
                 account.field_area_ha += task.op.work_rate_ha_per_h * (t1 - t0)
         account.runs += 1
-        return self.trips[self._last_worked().defn.field_n]

@@ -49,7 +49,7 @@ class FieldTask:
     __slots__ = (
         "env", "defn", "op", "workability", "remaining_ha", "rate_ha_per_h", "last_h", "workers",
         "done", "completed_h", "opened_h", "_version", "on_complete", "run_limit_h", "next_hour", "n_hours",
-        "events", "_seq", "n_active", "carry_over", "carried",
+        "events", "_seq", "n_active", "carry_over", "carried", "_eps_ha",
     )
 
     def __init__(
@@ -61,6 +61,7 @@ class FieldTask:
         self.op = op
         self.workability = workability
         self.remaining_ha = defn.area_ha
+        self._eps_ha = AREA_EPS_FRACTION * defn.area_ha  # remaining area that counts as done [ha]
         self.rate_ha_per_h = 0.0
         self.last_h = 0.0
         self.workers: dict[object, float] = {}  # process → planned leave [h], in registration order
@@ -91,23 +92,29 @@ class FieldTask:
         if not events or events[0][0] > now:
             return
         t = self.last_h
+        remaining = self.remaining_ha
+        rate = self.rate_ha_per_h
+        active = self.n_active
         j = 0
-        for t_ev, kind, _seq, rate, process in events:
+        for t_ev, kind, _seq, r, process in events:
             if t_ev > now:
                 break
             j += 1
-            self.remaining_ha -= self.rate_ha_per_h * (t_ev - t)
+            remaining -= rate * (t_ev - t)
             t = t_ev
             if kind:
-                self.rate_ha_per_h += rate
-                self.n_active += 1
+                rate += r
+                active += 1
             else:
-                self.rate_ha_per_h -= rate
-                self.n_active -= 1
+                rate -= r
+                active -= 1
                 del self.workers[process]
-                if not self.n_active:
-                    self.rate_ha_per_h = 0.0
+                if not active:
+                    rate = 0.0
         del events[:j]
+        self.remaining_ha = remaining
+        self.rate_ha_per_h = rate
+        self.n_active = active
         self.last_h = t
 
     def _advance(self) -> None:
@@ -122,14 +129,24 @@ class FieldTask:
         arrival ``start_h`` until ``leave_h``. If the task is done earlier the vehicle is interrupted at
         completion — on the field it stops and drives back; still on the road it arrives, finds the task done
         and drives back."""
-        self._settle(self.env._now)
+        now = self.env._now
+        events = self.events
+        if events and events[0][0] <= now:
+            self._settle(now)
         self.workers[process] = leave_h
         seq = self._seq
         self._seq = seq + 1
-        events = self.events
         insort(events, (start_h, 1, seq, rate_ha_per_h, process))
         insort(events, (leave_h, 0, seq, rate_ha_per_h, process))
-        self._reschedule(events)
+        # the completion at the planned rates supersedes any timer set before (stale timers carry an old version)
+        self._version += 1
+        if self.remaining_ha <= self._eps_ha:
+            self._complete()
+            return
+        t_c = self._completion_h(events)
+        if t_c != math.inf:
+            # the timer carries the version it was set for (no closure per timer)
+            self.env.timeout(t_c - now if t_c > now else 0.0, self._version).callbacks.append(self._timer)
 
     def _completion_h(self, events: list) -> float:
         """When the remaining area runs out at the planned rates (inf if the workers leave first); ``events``:
@@ -138,7 +155,7 @@ class FieldTask:
         remaining = self.remaining_ha
         rate = self.rate_ha_per_h
         active = self.n_active
-        eps = AREA_EPS_FRACTION * self.defn.area_ha
+        eps = self._eps_ha
         for t_ev, kind, _seq, r, _process in events:
             if rate > 0 and remaining <= rate * (t_ev - t) + eps:
                 return t + max(remaining, 0.0) / rate
@@ -155,17 +172,6 @@ class FieldTask:
                 if not active:
                     rate = 0.0
         return math.inf
-
-    def _reschedule(self, events: list) -> None:
-        self._version += 1
-        if self.remaining_ha <= AREA_EPS_FRACTION * self.defn.area_ha:
-            self._complete()
-            return
-        t_c = self._completion_h(events)
-        if t_c != math.inf:
-            now = self.env._now
-            # the timer carries the version it was set for (no closure per timer)
-            self.env.timeout(t_c - now if t_c > now else 0.0, self._version).callbacks.append(self._timer)
 
     def _timer(self, timer: simpy.Event) -> None:
         if timer._value == self._version and self.completed_h is None:
@@ -193,11 +199,16 @@ class FieldTask:
             self.on_complete(self)
 
     def remaining_now(self) -> float:
-        """The remaining area at the current time [ha] (the progress is brought up to now)."""
+        """The remaining area at the current time [ha] (the progress is brought up to now: :meth:`_advance`)."""
         if self.completed_h is not None:
             return 0.0
-        self._advance()
-        return max(self.remaining_ha, 0.0)
+        now = self.env._now
+        events = self.events
+        if events and events[0][0] <= now:
+            self._settle(now)
+        remaining = self.remaining_ha = self.remaining_ha - self.rate_ha_per_h * (now - self.last_h)
+        self.last_h = now
+        return remaining if remaining >= 0.0 else 0.0
 
     def remaining_at_end(self) -> float:
         """Remaining area after bringing progress up to the current time (for the season end)."""

@@ -113,6 +113,7 @@ class Tractor(CarryOverRuns):
         self.run_fraction = run_fraction  # the clamp of the run fraction (system_3096 Saturation1: 0.2…1)
         self.ageing = ageing  # battery_ageing: the capacity factor of the fleet's batteries (None: no ageing)
         self._leave = math.inf
+        self._home_h = math.inf  # the arrival home the carry-over run waits for [h]
         self._arrival = math.inf
         self._segs: list[list] = []
         self._run_task = None

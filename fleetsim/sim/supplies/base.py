@@ -14,6 +14,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
 
+import numpy as np
 import simpy
 
 from fleetsim.exceptions import InvariantError
@@ -214,14 +215,21 @@ class ScheduledBank:
 
     def check(self, what: str = "charger") -> None:
         """No unit ever serves two users at once: each unit's sessions, in booking order, never overlap."""
-        last_end = [-math.inf] * len(self.free_at)
-        for k, start, end in self.log:
-            if start < last_end[k] - 1e-12 or end < start:
-                raise InvariantError(f"{what} {k} serves two users: a session {start:.6g}–{end:.6g} h starts before "
-                                     f"its previous one ends at {last_end[k]:.6g} h")
-            last_end[k] = end
         if len(self.log) != self.sessions:
             raise InvariantError(f"{what} table broken: {len(self.log)} sessions logged, {self.sessions} counted")
+        if not self.log:
+            return
+        log = np.array(self.log)
+        by_unit = np.argsort(log[:, 0], kind="stable")  # each unit's sessions together, in booking order
+        unit, start, end = log[by_unit].T
+        last_end = np.r_[-np.inf, end[:-1]]
+        last_end[np.r_[True, unit[1:] != unit[:-1]]] = -np.inf  # a unit's first session follows no other
+        bad = np.flatnonzero((start < last_end - 1e-12) | (end < start))
+        if bad.size:
+            i = by_unit[bad].min()  # the first broken session in booking order
+            j = int(np.flatnonzero(by_unit == i)[0])
+            raise InvariantError(f"{what} {int(unit[j])} serves two users: a session {start[j]:.6g}–{end[j]:.6g} h "
+                                 f"starts before its previous one ends at {last_end[j]:.6g} h")
 
 
 def timeout_at_of(env: simpy.Environment):
