@@ -19,6 +19,7 @@ Adding a column is adding a field here (and its value where the DES builds the r
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import re
 import sys
@@ -88,15 +89,15 @@ class Record:
 
     @classmethod
     def names(cls) -> tuple[str, ...]:
-        return tuple(f.name for f in dataclasses.fields(cls))
+        return _field_names(cls)[0]
 
     @classmethod
     def from_mapping(cls, values: Mapping[str, Any]):  # -> Self
         """The record of ``values``; raises :class:`RecordFieldError` naming any unknown or missing field."""
-        names = cls.names()
-        unknown = [k for k in values if k not in names]
-        required = {f.name for f in dataclasses.fields(cls)
-                    if f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING}
+        names, known, required = _field_names(cls)
+        if len(values) == len(names) and all(k in known for k in values):  # every field given, none unknown
+            return cls(**values)
+        unknown = [k for k in values if k not in known]
         missing = [n for n in names if n in required and n not in values]
         if unknown or missing:
             raise RecordFieldError(
@@ -115,6 +116,16 @@ class Record:
     def as_dict(self) -> dict[str, Any]:
         """The record's fields in column order (shallow)."""
         return {n: getattr(self, n) for n in self.names()}
+
+
+@functools.cache
+def _field_names(cls: type[Record]) -> tuple[tuple[str, ...], frozenset[str], frozenset[str]]:
+    """A record class's field names in order, as a set, and those without a default (read once per class)."""
+    fields = dataclasses.fields(cls)
+    names = tuple(f.name for f in fields)
+    required = frozenset(f.name for f in fields
+                         if f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING)
+    return names, frozenset(names), required
 
 
 # ---------------------------------------------------------------------------------------------------------- runs

@@ -11,6 +11,7 @@ DES process waits for workable soil with one ``timeout(next_workable_time_h(t) â
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 from dataclasses import dataclass
@@ -138,6 +139,11 @@ class Workability:
         object.__setattr__(self, "mask", mask)
         object.__setattr__(self, "next_hour", next_hour)
         object.__setattr__(self, "threshold_mm", float(self.threshold_mm))
+
+    @functools.cached_property
+    def next_hour_list(self) -> list[int]:
+        """:attr:`next_hour` as a plain list, made once (the DES indexes it on every departure)."""
+        return self.next_hour.tolist()
 
     @classmethod
     def from_moisture(cls, moisture_start_of_hour_mm: np.ndarray, threshold_mm: float) -> Workability:

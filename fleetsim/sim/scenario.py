@@ -154,18 +154,20 @@ def season_end_h(farm: FarmSpec, season: WeatherSeason) -> float:
 
 
 def field_tasks(env: simpy.Environment, farm: FarmSpec, season: WeatherSeason, soil: SeasonSoil,
-                ops: Mapping[str, Any], model: ModelOptions) -> tuple[list[FieldTask], list[Period]]:
+                ops: Mapping[str, Any], model: ModelOptions,
+                task_defs: tuple[tuple[TaskDef, str], ...] | None = None) -> tuple[list[FieldTask], list[Period]]:
     """The season's field-tasks in work order and the periods that hold them (SPEC §3); ``ops``: the field operation
-    of each operation name (:func:`fleetsim.inputs.fieldwork.field_operations`)."""
+    of each operation name (:func:`fleetsim.inputs.fieldwork.field_operations`); ``task_defs``: the definitions
+    with each one's workability criterion (:attr:`StaticParts.task_defs`; made from the farm when None)."""
+    if task_defs is None:
+        task_defs = tuple((d, str(farm.workability.criterion(d.operation)))
+                          for d in task_definitions(farm, model.period_end_task))
     tasks: list[FieldTask] = []
     by_period: dict[str, list[FieldTask]] = {p.name: [] for p in farm.periods}
-    next_hours: dict[str, list[int]] = {}  # per criterion: its next_hour table as a plain list, shared by its tasks
-    for d in task_definitions(farm, model.period_end_task):
-        criterion = str(farm.workability.criterion(d.operation))
+    for d, criterion in task_defs:
         w = soil.workability[criterion]
-        if criterion not in next_hours:
-            next_hours[criterion] = w.next_hour.tolist()
-        t = FieldTask(env, d, ops[d.operation], w, next_hours[criterion])
+        # the next_hour table as a plain list, one per criterion and season, shared by its tasks
+        t = FieldTask(env, d, ops[d.operation], w, w.next_hour_list)
         tasks.append(t)
         by_period[d.period].append(t)
     periods = []
@@ -196,6 +198,46 @@ def fleet_ageing(system: SystemSpec, model: ModelOptions, authors: Mapping[str, 
     return FleetAgeing(ledger, n_batteries, model.battery_cycles_at_start, coefficients)
 
 
+@dataclass(frozen=True)
+class StaticParts:
+    """What a scenario-year builds from its specs alone, the same in every season: the powertrain, the field
+    operations, the road trips and the field-task definitions with the workability criterion of each
+    (:func:`static_parts`). All of it is read-only during a run."""
+
+    powertrain: Any
+    ops: Mapping[str, Any]
+    trips: Mapping[int, Any]
+    task_defs: tuple[tuple[TaskDef, str], ...]
+    battery_run: str
+
+
+#: The last few :class:`StaticParts` by the identity of their specs (a batch chunk runs one sweep point over many
+#: seasons): (farm, system, model, parts); the specs are kept, so an id is never reused while its entry lives.
+_STATIC: dict[tuple[int, int, int], tuple[FarmSpec, SystemSpec, ModelOptions, StaticParts]] = {}
+_STATIC_MAX = 16
+
+
+def static_parts(farm: FarmSpec, system: SystemSpec, model: ModelOptions,
+                 draft_factors: Mapping[str, float] | None = None) -> StaticParts:
+    """The season-independent parts of a scenario-year of ``system`` on ``farm`` under ``model``; kept for the
+    last few spec triples unless ``draft_factors`` (a Monte Carlo replicate's own draft) are given."""
+    key = (id(farm), id(system), id(model))
+    hit = _STATIC.get(key) if draft_factors is None else None
+    if hit is not None and hit[0] is farm and hit[1] is system and hit[2] is model:
+        return hit[3]
+    vehicle = system.vehicles
+    battery_run = battery_run_of(vehicle, model)
+    defs = tuple((d, str(farm.workability.criterion(d.operation))) for d in task_definitions(farm, model.period_end_task))
+    parts = StaticParts(powertrain=make_powertrain(vehicle, farm, draft_factors, battery_run=battery_run),
+                        ops=field_operations(farm, vehicle, draft_factors),
+                        trips=road_trips(farm, vehicle, road_speed_of(model)), task_defs=defs, battery_run=battery_run)
+    if draft_factors is None:
+        if len(_STATIC) >= _STATIC_MAX:
+            _STATIC.pop(next(iter(_STATIC)))
+        _STATIC[key] = (farm, system, model, parts)
+    return parts
+
+
 def run_scenario_year(
     farm: FarmSpec,
     system: SystemSpec,
@@ -220,13 +262,13 @@ def run_scenario_year(
     ledger = Ledger(n)
     env = FleetEnv(ledger)
     electric = vehicle.powertrain == "battery_electric"
-    battery_run = battery_run_of(vehicle, model)
-    powertrain = make_powertrain(vehicle, farm, draft_factors, battery_run=battery_run)
-    ops = field_operations(farm, vehicle, draft_factors)
+    parts = static_parts(farm, system, model, draft_factors)
+    battery_run = parts.battery_run
+    powertrain = parts.powertrain
     authors = authors_constants() if model != PHYSICAL else None
-    trips = road_trips(farm, vehicle, road_speed_of(model))
+    trips = parts.trips
 
-    tasks, periods = field_tasks(env, farm, season, soil, ops, model)
+    tasks, periods = field_tasks(env, farm, season, soil, parts.ops, model, parts.task_defs)
     carry = model.field_runs == "fixed_carry_over"
     dispatcher = make_dispatch(system.dispatch, env, periods, carry_over=carry)
     charging = make_charging_policy(system, model)
