@@ -49,15 +49,18 @@ class CarryOverRuns:
         self._book_road(trip.wheel_energy_kwh)
         task.register(op.work_rate_ha_per_h, start, leave, self.process)
         # one timeout to the arrival home (the field work ends at the leave; from then on carry_to leaves the run
-        # alone); carry_to interrupts when it moves the arrival (an earlier leave, or a field with another trip)
-        home = trip
+        # alone). carry_to moves the arrival when the run goes on with another task: it interrupts the wait when
+        # the arrival comes earlier; a later one is waited for after the first timeout fires
+        self._home_h = leave + trip.time_h
         while True:
-            self._home_h = self._leave + home.time_h
+            self._waiting_h = self._home_h
             try:
-                yield env.timeout_at(self._home_h)
-                break
+                yield env.timeout_at(self._waiting_h)
             except simpy.Interrupt:
-                home = self.trips[self._last_worked().defn.field_n]
+                continue
+            if self._home_h <= env._now:
+                break
+        home = self.trips[self._last_worked().defn.field_n]
         self._book_segments(self._leave)
         self._segs = []
         self._book_road(home.wheel_energy_kwh)
@@ -99,8 +102,9 @@ class CarryOverRuns:
         segs.append([task, seg_start, self._leave])
         if task is not None and self._leave > seg_start:
             task.register(task.op.work_rate_ha_per_h, seg_start, self._leave, self.process)
-        if self._leave + self.trips[self._last_worked().defn.field_n].time_h != self._home_h:
-            self.process.interrupt("the arrival home moved")
+        self._home_h = self._leave + self.trips[self._last_worked().defn.field_n].time_h
+        if self._home_h < self._waiting_h:
+            self.process.interrupt("the arrival home came earlier")
         return True
 
     def _book_segments(self, end_h: float) -> None:

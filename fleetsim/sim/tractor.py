@@ -113,7 +113,8 @@ class Tractor(CarryOverRuns):
         self.run_fraction = run_fraction  # the clamp of the run fraction (system_3096 Saturation1: 0.2…1)
         self.ageing = ageing  # battery_ageing: the capacity factor of the fleet's batteries (None: no ageing)
         self._leave = math.inf
-        self._home_h = math.inf  # the arrival home the carry-over run waits for [h]
+        self._home_h = math.inf  # the arrival home of a carry-over run [h]
+        self._waiting_h = math.inf  # the time its timeout fires (before _home_h when carry_to moved it later) [h]
         self._arrival = math.inf
         self._segs: list[list] = []
         self._run_task = None
