@@ -34,9 +34,15 @@ class CarryOverRuns:
         now = env._now
         op = task.op
         fraction_min, fraction_max = self.run_fraction
-        capacity_kwh = self._capacity_kwh(task.defn.operation)
-        run_store_h = self._store_run_h(task, trip, capacity_kwh)
-        area_store_ha = capacity_kwh / op.field_power_kw * op.work_rate_ha_per_h
+        full = self.ageing is None and self.store == self._full  # the same for every full store: kept per task
+        if full and task.full_carry_run is not None:
+            capacity_kwh, run_store_h, area_store_ha = task.full_carry_run
+        else:
+            capacity_kwh = self._capacity_kwh(task.defn.operation)
+            run_store_h = self._store_run_h(task, trip, capacity_kwh)
+            area_store_ha = capacity_kwh / op.field_power_kw * op.work_rate_ha_per_h
+            if full:
+                task.full_carry_run = (capacity_kwh, run_store_h, area_store_ha)
         fraction = min(max(task.remaining_now() / area_store_ha, fraction_min), fraction_max)
         run_h = min(run_store_h * fraction, cap_h)
         start = now + trip.time_h

@@ -49,7 +49,7 @@ class FieldTask:
     __slots__ = (
         "env", "defn", "op", "workability", "remaining_ha", "rate_ha_per_h", "last_h", "workers",
         "done", "completed_h", "opened_h", "_version", "on_complete", "run_limit_h", "next_hour", "n_hours",
-        "events", "_seq", "n_active", "carry_over", "carried", "_eps_ha",
+        "events", "_seq", "n_active", "carry_over", "carried", "_eps_ha", "full_carry_run",
     )
 
     def __init__(
@@ -71,6 +71,8 @@ class FieldTask:
         self._version = 0
         self.on_complete = None  # callable(task) set by the dispatcher
         self.run_limit_h: float | None = None  # the fleet's run limit from a full store (vehicles are identical)
+        # a carry-over run from a full store: (wheel capacity [kWh], Eq. 14 run [h], area [ha]; carry_over.py)
+        self.full_carry_run: tuple[float, float, float] | None = None
         # workability.next_hour as a plain list (the tractor's workability check indexes it on every departure;
         # the scenario passes one list per criterion) and its record length [h]
         self.next_hour = next_hour if next_hour is not None else workability.next_hour.tolist()

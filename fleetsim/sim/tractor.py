@@ -123,7 +123,8 @@ class Tractor(CarryOverRuns):
         # draws from [kWh/kWh] or [kWh/L]; None: the powertrain's own draw (series hybrid)
         linear = powertrain.linear_draw()
         self._wheel_kwh_per_unit = None if linear is None else linear.divisor
-        self._draws_battery = linear is not None and linear.store_field == "battery_kwh"
+        if linear is not None:
+            self._draw = self._draw_battery if linear.store_field == "battery_kwh" else self._draw_fuel
         self.process = env.process(self.run())
 
     # ------------------------------------------------------------------ the schedule
@@ -362,22 +363,25 @@ class Tractor(CarryOverRuns):
         self._run = None
 
     def _draw(self, wheel_kwh: float, operation: str | None) -> None:
-        """Deliver ``wheel_kwh`` at the wheels from the store and book what it took; a linear draw
-        (:meth:`Powertrain.linear_draw`: battery-electric, diesel) is the powertrain's one division, inlined."""
-        wheel_kwh_per_unit = self._wheel_kwh_per_unit
+        """Deliver ``wheel_kwh`` at the wheels from the store and book what it took (the powertrain's own draw; a
+        linear draw, :meth:`Powertrain.linear_draw`, replaces this with :meth:`_draw_battery` or
+        :meth:`_draw_fuel` when the tractor is built)."""
+        self.store, draw = self.powertrain.draw(self.store, wheel_kwh, operation)
         account = self.account
-        if wheel_kwh_per_unit is None:
-            self.store, draw = self.powertrain.draw(self.store, wheel_kwh, operation)
-            account.battery_drawn_kwh += draw.battery_kwh
-            account.fuel_drawn_l += draw.fuel_l
-        elif self._draws_battery:
-            battery_kwh = wheel_kwh / wheel_kwh_per_unit
-            self.store = _tuple_new(Store, (self.store.battery_kwh - battery_kwh, 0.0))
-            account.battery_drawn_kwh += battery_kwh
-        else:
-            litres = wheel_kwh / wheel_kwh_per_unit
-            self.store = _tuple_new(Store, (0.0, self.store.fuel_l - litres))
-            account.fuel_drawn_l += litres
+        account.battery_drawn_kwh += draw.battery_kwh
+        account.fuel_drawn_l += draw.fuel_l
+
+    def _draw_battery(self, wheel_kwh: float, operation: str | None) -> None:
+        """A battery-electric draw: the powertrain's one division, inlined."""
+        battery_kwh = wheel_kwh / self._wheel_kwh_per_unit
+        self.store = _tuple_new(Store, (self.store.battery_kwh - battery_kwh, 0.0))
+        self.account.battery_drawn_kwh += battery_kwh
+
+    def _draw_fuel(self, wheel_kwh: float, operation: str | None) -> None:
+        """A diesel draw: the powertrain's one division, inlined."""
+        litres = wheel_kwh / self._wheel_kwh_per_unit
+        self.store = _tuple_new(Store, (0.0, self.store.fuel_l - litres))
+        self.account.fuel_drawn_l += litres
 
     def _window_run_h(self, trip: RoadTrip, field_power_kw: float, operation: str) -> float:
         """The longest field run that brings the vehicle back and replenished when its window closes.
