@@ -26,6 +26,10 @@ from fleetsim.physics.workability import Workability
 #: Remaining area below this fraction of the task's area counts as done (float round-off of rate × time).
 AREA_EPS_FRACTION = 1e-9
 
+#: The registered work must come this close (a fraction of the task's area) to the area before the completion time
+#: is searched for (:meth:`FieldTask.register`).
+SCAN_MARGIN_FRACTION = 1e-6
+
 
 @dataclass(frozen=True)
 class TaskDef:
@@ -49,7 +53,7 @@ class FieldTask:
     __slots__ = (
         "env", "defn", "op", "workability", "remaining_ha", "rate_ha_per_h", "last_h", "workers",
         "done", "completed_h", "opened_h", "_version", "on_complete", "run_limit_h", "next_hour", "n_hours",
-        "events", "_seq", "n_active", "carry_over", "carried", "_eps_ha", "full_carry_run",
+        "events", "_seq", "n_active", "carry_over", "carried", "_eps_ha", "full_carry_run", "registered_ha", "_scan_from_ha",
     )
 
     def __init__(
@@ -62,6 +66,11 @@ class FieldTask:
         self.workability = workability
         self.remaining_ha = defn.area_ha
         self._eps_ha = AREA_EPS_FRACTION * defn.area_ha  # remaining area that counts as done [ha]
+        # the work of every run registered so far, at its planned length [ha]: the task can only be completed by
+        # the runs registered when it reaches the area, so below _scan_from_ha no completion is searched for
+        # (the margin, 1e-6 of the area, is far above the round-off between this sum and the integrated area)
+        self.registered_ha = 0.0
+        self._scan_from_ha = defn.area_ha - self._eps_ha - SCAN_MARGIN_FRACTION * defn.area_ha
         self.rate_ha_per_h = 0.0
         self.last_h = 0.0
         self.workers: dict[object, float] = {}  # process → planned leave [h], in registration order
@@ -144,6 +153,9 @@ class FieldTask:
         self._version += 1
         if self.remaining_ha <= self._eps_ha:
             self._complete()
+            return
+        self.registered_ha += rate_ha_per_h * (leave_h - start_h)
+        if self.registered_ha < self._scan_from_ha:  # the runs registered cannot complete the task
             return
         t_c = self._completion_h(events)
         if t_c != math.inf:
