@@ -112,7 +112,8 @@ class DaskExecutor:
             except OSError as exc:
                 raise FleetsimError(f"cannot reach the Dask scheduler at {self.address!r}: {exc}") from exc
         else:
-            cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1, processes=True, dashboard_address=None)
+            cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                                   silence_logs=logging.ERROR)  # (its INFO lines would flood the progress bar)
             client = Client(cluster)
         try:
             ctx_future = client.scatter(ctx, broadcast=True, hash=False)
