@@ -26,3 +26,17 @@ def test_bench_base_case_writes_stable_names(tmp_path, capsys):
         rate = fig["scenario_year_norm"][system] / (fig["scenario_year_ms_median"][system] / 1e3)
         assert low * (1 - 1e-9) <= rate <= high * (1 + 1e-9)
     assert "target ≤ 10000" in printed and "target ≤ 3000" in printed and "stretch ≤ 5000" in printed
+
+
+def test_targets_and_stretch_goals_per_part():
+    from fleetsim.bench import format_figures
+
+    text = format_figures({"dp_cycle_s_norm": {"0.05": 0.05, "0.01": 0.3}, "scenario_year_norm": {"CC": 8000.0,
+                           "Diesel-24": 4500.0}, "table3_wall_s_norm": 120.0})
+    lines = {line.split()[0]: line for line in text.splitlines()}
+    assert "target ≤ 0.2: 1.50×, missed" in lines["dp_cycle_s_norm[0.01]"]
+    assert "target" not in lines["dp_cycle_s_norm[0.05]"]  # only the 0.01 grid has a target
+    assert "target ≤ 10000: 0.80×, met" in lines["scenario_year_norm[CC]"]
+    assert "stretch ≤ 5000: 1.60×, missed" in lines["scenario_year_norm[CC]"]
+    assert "target ≤ 3000: 1.50×, missed" in lines["scenario_year_norm[Diesel-24]"]
+    assert "stretch ≤ 150: 0.80×, met" in lines["table3_wall_s_norm"]
