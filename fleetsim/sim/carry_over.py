@@ -30,27 +30,34 @@ class CarryOverRuns:
         goes on without a road trip; between periods its run goes on idle. It drives home from the field it
         worked last.
         """
-        env, ledger, vid = self.env, self.ledger, self.id
+        env = self.env
         now = env._now
         op = task.op
-        fraction_min, fraction_max = self.run_fraction
-        full = self.ageing is None and self.store == self._full  # the same for every full store: kept per task
-        if full and task.full_carry_run is not None:
-            capacity_kwh, run_store_h, area_store_ha = task.full_carry_run
+        full_run = task.full_carry_run
+        if full_run is not None and self.ageing is None and self.store == self._full:
+            capacity_kwh, run_store_h, area_store_ha = full_run  # the same for every full store: kept per task
         else:
             capacity_kwh = self._capacity_kwh(task.defn.operation)
             run_store_h = self._store_run_h(task, trip, capacity_kwh)
             area_store_ha = capacity_kwh / op.field_power_kw * op.work_rate_ha_per_h
-            if full:
+            if self.ageing is None and self.store == self._full:
                 task.full_carry_run = (capacity_kwh, run_store_h, area_store_ha)
-        fraction = min(max(task.remaining_now() / area_store_ha, fraction_min), fraction_max)
-        run_h = min(run_store_h * fraction, cap_h)
+        fraction_min, fraction_max = self.run_fraction
+        fraction = task.remaining_now() / area_store_ha  # clamped to [min, max] (as min(max(f, min), max))
+        if fraction < fraction_min:
+            fraction = fraction_min
+        if fraction_max < fraction:
+            fraction = fraction_max
+        run_h = run_store_h * fraction
+        if cap_h < run_h:
+            run_h = cap_h
         start = now + trip.time_h
         leave = start + run_h
-        ledger.plan_run(vid, now, start, leave)
+        self.ledger.plan_run(self.id, now, start, leave)
         self._arrival, self._leave = start, leave
         self._segs = [[task, start, leave]]
         self._run_task = task
+        self._carried = False
         self._budget_kwh = capacity_kwh - trip.wheel_energy_kwh  # for the field work and the trip home
         self._book_road(trip.wheel_energy_kwh)
         task.register(op.work_rate_ha_per_h, start, leave, self.process)
@@ -66,8 +73,12 @@ class CarryOverRuns:
                 continue
             if self._home_h <= env._now:
                 break
-        home = self.trips[self._last_worked().defn.field_n]
-        self._book_segments(self._leave)
+        if self._carried:
+            home = self.trips[self._last_worked().defn.field_n]
+            self._book_segments(self._leave)
+        else:  # its one segment, on its own task (what _book_segments books)
+            home = trip
+            self._book_field_work(task, op.work_rate_ha_per_h, leave - start)
         self._segs = []
         self._book_road(home.wheel_energy_kwh)
 
@@ -89,6 +100,7 @@ class CarryOverRuns:
         segs = self._segs
         if not segs or self._leave <= now_h:
             return False
+        self._carried = True
         if segs[-1][1] >= now_h:  # not started (still on the road, or begun this instant): it never worked it
             segs.pop()
             seg_start = max(self._arrival, now_h)

@@ -117,6 +117,7 @@ class Tractor(CarryOverRuns):
         self._waiting_h = math.inf  # the time its timeout fires (before _home_h when carry_to moved it later) [h]
         self._arrival = math.inf
         self._segs: list[list] = []
+        self._carried = False  # carry_to changed the run in progress (its segments are more than its own task)
         self._run_task = None
         self._budget_kwh = 0.0
         # a linear draw (battery-electric, diesel) is inlined in _draw: wheel kWh per unit of the store field it
