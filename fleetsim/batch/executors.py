@@ -10,6 +10,7 @@ writes its tables in canonical order.
 
 from __future__ import annotations
 
+import gc
 import logging
 import multiprocessing
 import os
@@ -142,6 +143,9 @@ def init_pool_worker(ctx: Any, task: Task, driver_pid: int | None = None) -> Non
     """
     global _POOL_WORK
     _POOL_WORK = (ctx, task)
+    # the context and the imported modules live as long as the worker: out of the collector's way (gc.freeze), so
+    # that collections during the DES scan its own short-lived objects only
+    gc.freeze()
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
     if driver_pid is not None:

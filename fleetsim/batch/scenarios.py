@@ -72,13 +72,15 @@ def scenario_generator(seed: int, sc: ScenarioYear) -> np.random.Generator:
 
 
 def make_chunks(
-    pending: Iterable[ScenarioYear], *, n_total: int, workers: int, max_size: int = 16, per_worker: int = 4
+    pending: Iterable[ScenarioYear], *, n_total: int, workers: int, max_size: int = 64, per_worker: int = 4
 ) -> list[tuple[ScenarioYear, ...]]:
     """Group pending scenario-years into tasks: runs of consecutive ``order`` within one system.
 
     A chunk is contiguous in the canonical order (so a stored part covers one range ``first…last``) and never
     spans two systems (parts are partitioned by system). Its size aims at ``per_worker`` chunks per worker over
-    the whole batch, capped at ``max_size`` so results stream to the store as they finish.
+    the whole batch, capped at ``max_size`` so results stream to the store as they finish (64 scenario-years: a few
+    seconds of work, so the driver — which shares the cores with the workers — stores few parts; 16 gave Table 3's
+    driver 50 % more CPU time).
     """
     size = max(1, min(max_size, -(-n_total // max(1, workers * per_worker))))
     chunks: list[tuple[ScenarioYear, ...]] = []

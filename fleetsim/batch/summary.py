@@ -35,21 +35,33 @@ def summarise(runs: pd.DataFrame, swept: Sequence[str]) -> pd.DataFrame:
         cols += [f"{m}_{s}" for m in DISTRIBUTED for s in ("mean", "median", "std", "p10", "p90")]
         cols += [f"{m}_mean" for m in MEANS]
         return pd.DataFrame(columns=cols)
-    for key, g in runs.groupby(keys, sort=False, dropna=False):
-        key = key if isinstance(key, tuple) else (key,)
-        ok = g[g["status"] == "ok"]
-        row: dict[str, object] = dict(zip(keys, key))
-        row["n_seasons"] = int(ok["season"].nunique())
+    # one pass over plain arrays (a group's rows in table order, as groupby gives them; the same numpy calls per
+    # group as on its frame slice: a Table 3 run has ~1,900 groups)
+    grouped = runs.groupby(keys, sort=False, dropna=False)
+    group_of = grouped.ngroup().to_numpy()
+    order = np.argsort(group_of, kind="stable")
+    bounds = np.flatnonzero(np.diff(group_of[order])) + 1
+    ok_all = (runs["status"] == "ok").to_numpy()
+    season = runs["season"].to_numpy()
+    complete = runs["complete"].to_numpy()
+    error = runs["error"].to_numpy() if "error" in runs else None
+    metrics = {m: runs[m].to_numpy(dtype=float) for m in (*DISTRIBUTED, *MEANS) if m in runs}
+    key_values = [runs[k].to_numpy() for k in keys]
+    for idx in np.split(order, bounds):
+        ok = idx[ok_all[idx]]
+        row: dict[str, object] = {k: v[idx[0]] for k, v in zip(keys, key_values)}  # the group's key
+        row["n_seasons"] = len(pd.unique(season[ok]))
         row["n_runs"] = len(ok)
-        row["n_errors"] = int((g["status"] != "ok").sum())
-        errors = g.loc[g["status"] != "ok", "error"].dropna().astype(str) if "error" in g else pd.Series([], dtype=str)
-        row["first_error"] = errors.iloc[0] if len(errors) else ""
-        row["n_complete"] = int(ok["complete"].astype(bool).sum())
+        failed = idx[~ok_all[idx]]
+        row["n_errors"] = len(failed)
+        messages = [e for e in error[failed] if not pd.isna(e)] if error is not None else []
+        row["first_error"] = str(messages[0]) if messages else ""
+        row["n_complete"] = int(complete[ok].astype(bool).sum())
         # the statistics below count incomplete seasons with T_D to the end of the record (the study's
         # convention), never unmarked: this flag says so
         row["includes_incomplete"] = row["n_complete"] < row["n_runs"]
         for m in DISTRIBUTED:
-            x = ok[m].to_numpy(dtype=float)
+            x = metrics[m][ok]
             x = x[~np.isnan(x)]
             row[f"{m}_mean"] = float(x.mean()) if x.size else np.nan
             row[f"{m}_median"] = float(np.median(x)) if x.size else np.nan
@@ -57,7 +69,7 @@ def summarise(runs: pd.DataFrame, swept: Sequence[str]) -> pd.DataFrame:
             row[f"{m}_p10"] = float(np.percentile(x, 10)) if x.size else np.nan
             row[f"{m}_p90"] = float(np.percentile(x, 90)) if x.size else np.nan
         for m in MEANS:
-            x = ok[m].to_numpy(dtype=float) if m in ok else np.array([])
+            x = metrics[m][ok] if m in metrics else np.array([])
             x = x[~np.isnan(x)]
             row[f"{m}_mean"] = float(x.mean()) if x.size else np.nan
         rows.append(row)

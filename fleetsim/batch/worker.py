@@ -12,7 +12,6 @@ the chunk goes on.
 from __future__ import annotations
 
 import logging
-import signal
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -89,23 +88,7 @@ class ChunkResult:
 
 
 # ------------------------------------------------------------------------------------------------ per-process state
-_CONTEXT: BatchContext | None = None
 _SOIL: dict[tuple[str, str, int], SeasonSoil] = {}
-
-
-def init_worker(context: BatchContext, driver_pid: int | None = None) -> None:
-    """Process-pool initializer: keep the context for every task of this worker.
-
-    Ctrl-C and SIGTERM are left to the driver (it stops the pool and keeps what is stored); a worker ignores both so
-    that a chunk in progress finishes instead of breaking the pool. ``driver_pid``: the process that started the
-    pool; a watchdog thread ends this worker if it disappears (killed with SIGKILL, say), so no worker outlives it.
-    """
-    global _CONTEXT
-    _CONTEXT = context
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_IGN)
-    if driver_pid is not None:
-        watch_parent(driver_pid)
 
 
 def watch_parent(pid: int, every_s: float = 0.5) -> None:
@@ -129,13 +112,6 @@ def watch_parent(pid: int, every_s: float = 0.5) -> None:
         os._exit(1)
 
     threading.Thread(target=watch, name="fleetsim-parent-watchdog", daemon=True).start()
-
-
-def run_chunk_in_worker(orders: Sequence[int]) -> ChunkResult:
-    """Run a chunk with the context set by :func:`init_worker`."""
-    if _CONTEXT is None:  # pragma: no cover - a pool always has its initializer
-        raise RuntimeError("the worker has no batch context (init_worker was not called)")
-    return run_chunk(_CONTEXT, orders)
 
 
 def season_soil_cached(token: str, farm: FarmSpec, season_index: int, season: WeatherSeason) -> SeasonSoil:

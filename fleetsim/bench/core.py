@@ -280,7 +280,11 @@ def bench_dp(
     """
     from fleetsim.powertrain.series_hybrid.dp import solve_dp
     from fleetsim.powertrain.series_hybrid.duty_cycle import generate_vineyard_day
-    from fleetsim.powertrain.series_hybrid.model import control_outcomes, ice_start_fuel_g, load_parameters
+    from fleetsim.powertrain.series_hybrid.model import (
+        control_outcomes,
+        ice_start_fuel_g,
+        load_parameters,
+    )
 
     config = BENCH_CONFIG if config is None else config
     params = load_parameters()
@@ -364,7 +368,7 @@ def run_all(
 
 
 def _unit(key: str) -> str:
-    if key.endswith("_ms_median") or key.endswith("_ms_median_physical"):
+    if key.endswith(("_ms_median", "_ms_median_physical")):
         return "ms"
     if key.startswith(("scenario_year_norm", "season_soil_norm")):
         return "tmo"

@@ -115,7 +115,7 @@ def bench_workers(raw: RawRates | None = None, n_workers: int = 2,
         for executor, workers in (("serial", 1), ("local", n_workers), ("dask", n_workers)):
             plan = plan_batch(exp, out=Path(tmp) / f"{executor}{workers}", seasons="1", resume=False)
 
-            def block() -> float:
+            def block(plan=plan, executor=executor, workers=workers) -> float:
                 t0 = time.perf_counter()
                 run_batch(plan, executor=executor, workers=workers)
                 return time.perf_counter() - t0

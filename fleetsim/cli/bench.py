@@ -36,7 +36,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from fleetsim.bench import bench_scaling, draw_scaling, format_figures, format_scaling, run_all
+    from fleetsim.bench import (
+        bench_scaling,
+        draw_scaling,
+        format_figures,
+        format_scaling,
+        run_all,
+    )
 
     say = (lambda _m: None) if args.quiet else (lambda m: print(m, file=sys.stderr, flush=True))
     if args.figure is not None and not args.scaling:

@@ -43,13 +43,14 @@ class CarryOverRuns:
             if self.ageing is None and self.store == self._full:
                 task.full_carry_run = (capacity_kwh, run_store_h, area_store_ha)
         fraction_min, fraction_max = self.run_fraction
-        fraction = task.remaining_now() / area_store_ha  # clamped to [min, max] (as min(max(f, min), max))
-        if fraction < fraction_min:
+        # clamped to [min, max] as min(max(f, min), max) would, without the calls (the DES's hottest path)
+        fraction = task.remaining_now() / area_store_ha
+        if fraction < fraction_min:  # noqa: PLR1730
             fraction = fraction_min
-        if fraction_max < fraction:
+        if fraction_max < fraction:  # noqa: PLR1730
             fraction = fraction_max
         run_h = run_store_h * fraction
-        if cap_h < run_h:
+        if cap_h < run_h:  # noqa: PLR1730
             run_h = cap_h
         start = now + trip.time_h
         leave = start + run_h
@@ -131,7 +132,7 @@ class CarryOverRuns:
         account = self.account
         ops = account.wheel_field_kwh
         for task, t0, t1 in self._segs:
-            if t1 > end_h:
+            if t1 > end_h:  # noqa: PLR1730 - (no call per segment)
                 t1 = end_h
             if t1 <= t0:
                 continue

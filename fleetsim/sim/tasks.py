@@ -222,7 +222,7 @@ class FieldTask:
             self._settle(now)
         remaining = self.remaining_ha = self.remaining_ha - self.rate_ha_per_h * (now - self.last_h)
         self.last_h = now
-        return remaining if remaining >= 0.0 else 0.0
+        return remaining if remaining >= 0.0 else 0.0  # noqa: FURB136 - max(remaining, 0.0), without the call
 
     def remaining_at_end(self) -> float:
         """Remaining area after bringing progress up to the current time (for the season end)."""
