@@ -8,7 +8,9 @@ back (``transport``); (7) if the charging policy says so, queue and recharge, sw
 The process asks its policies at these decision points — the dispatcher which task (1), the charging policy
 whether to replenish (7), the supply how (7) — and physics (precomputed per scenario) how long and how much; it
 never tests which class it holds. Steps (4)–(6) are one timeout (the task interrupts it when the fleet completes
-the task first) and (7) is one more (the supply's queue is scheduled on arrival).
+the task first; a carry-over run, when the dispatcher brings its arrival home forward) and (7) is one more (the
+supply's queue is scheduled on arrival): a scenario-year costs about two SimPy events per replenishment
+(docs/performance.md).
 """
 
 from __future__ import annotations
@@ -120,8 +122,9 @@ class Tractor(CarryOverRuns):
         self._carried = False  # carry_to changed the run in progress (its segments are more than its own task)
         self._run_task = None
         self._budget_kwh = 0.0
-        # a linear draw (battery-electric, diesel) is inlined in _draw: wheel kWh per unit of the store field it
-        # draws from [kWh/kWh] or [kWh/L]; None: the powertrain's own draw (series hybrid)
+        # a linear draw (battery-electric, diesel) is one division, _draw_battery or _draw_fuel in place of _draw:
+        # wheel kWh per unit of the store field it draws from [kWh/kWh] or [kWh/L]; None: the powertrain's own draw
+        # (series hybrid)
         linear = powertrain.linear_draw()
         self._wheel_kwh_per_unit = None if linear is None else linear.divisor
         if linear is not None:
