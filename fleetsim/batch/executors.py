@@ -107,14 +107,18 @@ class DaskExecutor:
         except ImportError as exc:  # pragma: no cover - dask is an optional dependency
             raise FleetsimError("--executor dask needs dask.distributed: pip install 'fleetsim[dask]'") from exc
         cluster = None
+        quiet = logging.getLogger("distributed")
+        level = quiet.level
         if self.address:
             try:
                 client = Client(self.address, timeout="20s")
             except OSError as exc:
                 raise FleetsimError(f"cannot reach the Dask scheduler at {self.address!r}: {exc}") from exc
         else:
+            # a cluster of our own logs warnings and errors only (its INFO lines would flood the progress bar)
+            quiet.setLevel(max(logging.WARNING, quiet.getEffectiveLevel()))
             cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                                   silence_logs=logging.ERROR)  # (its INFO lines would flood the progress bar)
+                                   silence_logs=logging.WARNING)
             client = Client(cluster)
         try:
             ctx_future = client.scatter(ctx, broadcast=True, hash=False)
@@ -128,6 +132,7 @@ class DaskExecutor:
             client.close()
             if cluster is not None:
                 cluster.close()
+            quiet.setLevel(level)
 
 
 # ------------------------------------------------------------------------------------------------ pool workers

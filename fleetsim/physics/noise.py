@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.signal import lfilter
 
 
 def ar1_standardised(
@@ -26,6 +25,8 @@ def ar1_standardised(
     correlation_time_s : τ [s]
     dt_s : step Δt [s]
     """
+    from scipy.signal import lfilter  # (scipy.signal takes ~2 s to import: only where a trace is built)
+
     phi = math.exp(-dt_s / correlation_time_s)
     noise = rng.standard_normal(n)
     noise[0] /= math.sqrt(1.0 - phi * phi)  # stationary start
