@@ -161,6 +161,13 @@ def format_scaling(fig: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def _label(ax, xlabel: str, ylabel: str) -> None:
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+
+
 def draw_scaling(fig: dict[str, Any], path: Path) -> Path:
     """The scaling figure: cost per scenario-year against N_V, E_R and P_C; events against replenishments; the
     fixed sweep's wall time per executor."""
@@ -176,10 +183,7 @@ def draw_scaling(fig: dict[str, Any], path: Path) -> Path:
             rows = sorted((r for r in work if r["system"] == s and r["parameter"] == parameter), key=lambda r: r["value"])
             ax.plot([r["value"] for r in rows], [r["norm_tmo"] for r in rows], marker=marker, label=s)
         ax.axhline(10_000, color="grey", ls="--", lw=0.8, label="target 10,000 tmo")
-        ax.set_xlabel(parameter)
-        ax.set_ylabel("cost per scenario-year [SimPy-timeout equivalents]")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+        _label(ax, parameter, "cost per scenario-year [SimPy-timeout equivalents]")
     ax = axes[1][0]
     for s, marker in zip(SCALING_SYSTEMS, ("o", "s"), strict=True):
         rows = [r for r in work if r["system"] == s]
@@ -188,18 +192,12 @@ def draw_scaling(fig: dict[str, Any], path: Path) -> Path:
         f = fig["events_per_replenishment"][s]
         xs = np.linspace(0, x.max(), 2)
         ax.plot(xs, f["slope"] * xs + f["intercept"], lw=0.8, label=f"{s}: {f['slope']:.2f} events per replenishment")
-    ax.set_xlabel("replenishments (charges or swaps) per scenario-year")
-    ax.set_ylabel("SimPy events per scenario-year")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    _label(ax, "replenishments (charges or swaps) per scenario-year", "SimPy events per scenario-year")
     ax = axes[1][1]
     for s, marker in zip(SCALING_SYSTEMS, ("o", "s"), strict=True):
         rows = [r for r in work if r["system"] == s]
         ax.scatter([r["events"] for r in rows], [r["norm_tmo"] for r in rows], marker=marker, label=s)
-    ax.set_xlabel("SimPy events per scenario-year")
-    ax.set_ylabel("cost per scenario-year [tmo]")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    _label(ax, "SimPy events per scenario-year", "cost per scenario-year [tmo]")
     ax = axes[1][2]
     rows = fig["scaling_workers"]
     labels = [f"{r['executor']} × {r['workers']}" for r in rows]
