@@ -8,9 +8,11 @@ from fleetsim.bench.core import (
     RawRates,
     at_1m,
     bench_base_case,
+    bench_bytecodes,
     bench_dp,
     bench_sizing,
     bench_table3,
+    count_bytecodes,
     format_figures,
     peak_rss_mb,
     raw_simpy_timeouts_per_s,
@@ -19,6 +21,6 @@ from fleetsim.bench.core import (
 )
 from fleetsim.bench.scaling import bench_scaling, draw_scaling, format_scaling
 
-__all__ = ["STRETCH", "TARGETS", "RawRates", "at_1m", "bench_base_case", "bench_dp", "bench_scaling", "bench_sizing",
-           "bench_table3", "draw_scaling", "format_figures", "format_scaling", "peak_rss_mb", "raw_simpy_timeouts_per_s",
+__all__ = ["STRETCH", "TARGETS", "RawRates", "at_1m", "bench_base_case", "bench_bytecodes", "bench_dp", "bench_scaling",
+           "bench_sizing", "bench_table3", "count_bytecodes", "draw_scaling", "format_figures", "format_scaling", "peak_rss_mb", "raw_simpy_timeouts_per_s",
            "run_all", "tmo"]

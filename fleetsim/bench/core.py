@@ -47,8 +47,9 @@ from fleetsim.powertrain.series_hybrid.model import SeriesHybridConfig
 
 log = logging.getLogger(__name__)
 
-__all__ = ["RAW_BURST", "RAW_TIMEOUTS", "STRETCH", "TARGETS", "RawRates", "at_1m", "bench_base_case", "bench_dp", "bench_sizing",
-           "bench_table3", "format_figures", "peak_rss_mb", "raw_simpy_timeouts_per_s", "run_all", "tmo"]
+__all__ = ["RAW_BURST", "RAW_TIMEOUTS", "STRETCH", "TARGETS", "RawRates", "at_1m", "bench_base_case", "bench_bytecodes",
+           "bench_dp", "bench_sizing", "bench_table3", "count_bytecodes", "format_figures", "peak_rss_mb",
+           "raw_simpy_timeouts_per_s", "raw_timeout_bytecodes", "run_all", "tmo"]
 
 #: The targets of SPEC §15 and issue 11 (2 cores; on the normalised figures): a key "name[part]" sets the target
 #: of one part of a figure (the diesel systems' scenario-years, the DP's 0.01 grid).
@@ -128,6 +129,8 @@ class RawRates:
         return out, (before + self.measure()) / 2.0
 
     def figures(self) -> dict[str, float]:
+        if not self.samples:  # (a bench of parts that time nothing, e.g. the bytecode count alone)
+            return {}
         return {"raw_simpy_timeouts_per_s": statistics.median(self.samples),
                 "raw_simpy_timeouts_per_s_min": min(self.samples), "raw_simpy_timeouts_per_s_max": max(self.samples),
                 "raw_simpy_spread": max(self.samples) / min(self.samples)}
@@ -216,6 +219,79 @@ def bench_base_case(n_seasons: int | None = 10, experiment: Path | None = None, 
         "events_per_s": eps,
         "event_ratio_raw_per_s": des_raw,
         "event_ratio": eps / des_raw,
+    }
+
+
+def count_bytecodes(block: Callable[[], Any]) -> tuple[Any, int]:
+    """Run ``block`` under ``sys.settrace`` with opcode events and count the bytecodes it executes (Python code
+    only: C functions count as the one call that enters them). Deterministic: the same code on the same input
+    gives the same count on any machine, at ~50× the run's time."""
+    count = 0
+
+    def tracer(frame, event, arg):
+        nonlocal count
+        frame.f_trace_opcodes = True
+        frame.f_trace_lines = False
+        if event == "opcode":
+            count += 1
+        return tracer
+
+    previous = sys.gettrace()
+    sys.settrace(tracer)
+    try:
+        out = block()
+    finally:
+        sys.settrace(previous)
+    return out, count
+
+
+def raw_timeout_bytecodes(n_timeouts: int = 4_000, n_processes: int = 4) -> float:
+    """Bytecodes per bare ``yield env.timeout(1)`` of :func:`raw_simpy_timeouts_per_s`'s loop [-]."""
+    per = n_timeouts // n_processes
+
+    def loop(env: simpy.Environment):
+        for _ in range(per):
+            yield env.timeout(1.0)
+
+    def block() -> None:
+        env = simpy.Environment()
+        for _ in range(n_processes):
+            env.process(loop(env))
+        env.run()
+
+    return count_bytecodes(block)[1] / (per * n_processes)
+
+
+def bench_bytecodes(season: int = 1, systems: Sequence[str] | None = None, experiment: Path | None = None,
+                    weather: Path | None = None) -> dict[str, Any]:
+    """Bytecodes per scenario-year of the base case (its ``season``-th season, 0-based; its soil precomputed, the
+    caches warm) per system, and the same in raw-timeout equivalents (÷ :func:`raw_timeout_bytecodes`): a cost
+    that does not move with the machine — the A/B measure of docs/performance.md (it leaves out time spent in C:
+    heap operations, numpy)."""
+    from fleetsim.config.experiment import expand_points, load_experiment
+    from fleetsim.inputs.soil import season_soil
+    from fleetsim.sim.scenario import run_scenario_year
+    from fleetsim.weather.dataset import WeatherDataset
+
+    exp = load_experiment(experiment or EXPERIMENTS_DIR / "uppsala_base.yaml", weather_override=weather)
+    chosen = WeatherDataset.load(exp.weather_path).select(exp.spec.seasons)[season]
+    per_timeout = raw_timeout_bytecodes()
+    counts: dict[str, int] = {}
+    events: dict[str, int] = {}
+    for p in expand_points(exp):
+        if systems is not None and p.system.name not in systems:
+            continue
+        soil = season_soil(p.farm, chosen)
+        run_scenario_year(p.farm, p.system, chosen, soil=soil, model=p.model)  # warm the caches
+        res, counts[p.system.name] = count_bytecodes(
+            functools.partial(run_scenario_year, p.farm, p.system, chosen, soil=soil, model=p.model))
+        events[p.system.name] = res.events
+    return {
+        "bytecodes_season": chosen.label,
+        "scenario_year_bytecodes": counts,
+        "scenario_year_events": events,
+        "raw_timeout_bytecodes": per_timeout,
+        "scenario_year_bytecodes_norm": {k: v / per_timeout for k, v in counts.items()},
     }
 
 
@@ -328,7 +404,7 @@ def peak_rss_mb() -> float:
 
 def run_all(
     *,
-    parts: tuple[str, ...] = ("base", "table3", "dp", "sizing"),
+    parts: tuple[str, ...] = ("base", "bytecodes", "table3", "dp", "sizing"),
     full: bool = False,
     n_seasons: int | None = 10,
     weather: Path | None = None,
@@ -348,6 +424,9 @@ def run_all(
         report("Table 3 factorial " + ("(full) …" if full else "(sample of seasons, extrapolated) …"))
         out.update(bench_table3(full=full, workers=workers, progress=progress, raw=raw))
         after["table3"] = peak_rss_mb()
+    if "bytecodes" in parts:
+        report("base case: bytecodes per scenario-year (deterministic) …")
+        out.update(bench_bytecodes(weather=weather))
     if "dp" in parts:
         report("series-hybrid DP on the 8-h cycle …")
         dp, rate = raw.bracketed(bench_dp)
@@ -370,7 +449,7 @@ def run_all(
 def _unit(key: str) -> str:
     if key.endswith(("_ms_median", "_ms_median_physical")):
         return "ms"
-    if key.startswith(("scenario_year_norm", "season_soil_norm")):
+    if key.startswith(("scenario_year_norm", "season_soil_norm", "scenario_year_bytecodes_norm")):
         return "tmo"
     if key.endswith("_s_norm"):
         return "s@1M"

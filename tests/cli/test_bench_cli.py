@@ -40,3 +40,26 @@ def test_targets_and_stretch_goals_per_part():
     assert "stretch ≤ 5000: 1.60×, missed" in lines["scenario_year_norm[CC]"]
     assert "target ≤ 3000: 1.50×, missed" in lines["scenario_year_norm[Diesel-24]"]
     assert "stretch ≤ 150: 0.80×, met" in lines["table3_wall_s_norm"]
+
+
+def test_bytecode_count_is_deterministic():
+    from fleetsim.bench import bench_bytecodes, count_bytecodes
+
+    first = bench_bytecodes(systems=("Diesel-24",))
+    again = bench_bytecodes(systems=("Diesel-24",))
+    assert first["scenario_year_bytecodes"] == again["scenario_year_bytecodes"]  # the same on every run
+    assert first["scenario_year_bytecodes"]["Diesel-24"] > 10_000
+    assert 50 < first["raw_timeout_bytecodes"] < 500
+    norm = first["scenario_year_bytecodes_norm"]["Diesel-24"]
+    assert norm == first["scenario_year_bytecodes"]["Diesel-24"] / first["raw_timeout_bytecodes"]
+    # a loop of n additions costs a fixed number of bytecodes per turn
+    _, ten = count_bytecodes(lambda: sum(i for i in range(10)))
+    _, twenty = count_bytecodes(lambda: sum(i for i in range(20)))
+    _, thirty = count_bytecodes(lambda: sum(i for i in range(30)))
+    assert thirty - twenty == twenty - ten > 0
+
+
+def test_bench_without_timed_parts_prints_no_raw_rate(capsys):
+    assert main(["bench", "--only", "bytecodes", "--quiet"]) == 0
+    printed = capsys.readouterr().out
+    assert "scenario_year_bytecodes[CC]" in printed and "raw_simpy_timeouts_per_s " not in printed
