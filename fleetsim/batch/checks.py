@@ -1,8 +1,9 @@
 """Pre-checks of a fleet experiment before anything runs or is written (SPEC §5, §13).
 
-Every sweep point must have implements that fit its vehicles (:func:`fleetsim.inputs.checks.check_field_operations`)
-and a store that allows at least one field run of every task (:func:`fleetsim.sim.scenario.unreachable_task`):
-both fail in every season, so a batch rejects them at planning with a ConfigError naming the field.
+Every sweep point must have implements that fit its vehicles (:func:`fleetsim.inputs.checks.check_field_operations`),
+a dispatch policy that fits its field runs (:func:`check_dispatch`) and a store that allows at least one field run
+of every task (:func:`fleetsim.sim.scenario.unreachable_task`): all fail in every season, so a batch rejects them at
+planning with a ConfigError naming the field.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from collections.abc import Sequence
 from fleetsim.config.experiment import Experiment, SweepPoint
 from fleetsim.exceptions import ConfigError
 from fleetsim.inputs.checks import check_field_operations
+from fleetsim.sim.dispatch import supports_carry_over
 from fleetsim.sim.scenario import unreachable_task
 
 
@@ -24,7 +26,21 @@ def check_experiment(exp: Experiment, points: Sequence[SweepPoint]) -> None:
     points : its sweep points (:func:`fleetsim.config.experiment.expand_points`).
     """
     check_field_operations(exp, points)
+    check_dispatch(exp, points)
     check_stores(exp, points)
+
+
+def check_dispatch(exp: Experiment, points: Sequence[SweepPoint]) -> None:
+    """A dispatch policy that cannot run the authors' carry-over field runs (``field_runs: fixed_carry_over``, the
+    ``lagnelov2020`` profile's) is refused with them."""
+    for p in points:
+        if p.model.field_runs == "fixed_carry_over" and not supports_carry_over(p.system.dispatch):
+            raise ConfigError(
+                exp.path, f"systems[{p.system.name}].dispatch", p.system.dispatch,
+                "this dispatch policy needs runs that end when their task is done: set model_options: "
+                "{field_runs: until_complete} (or model_profile: physical); the model profile "
+                f"{exp.spec.model_profile!r} carries runs over to the fleet's one next task",
+            )
 
 
 def check_stores(exp: Experiment, points: Sequence[SweepPoint]) -> None:

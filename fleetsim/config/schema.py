@@ -403,8 +403,10 @@ class SystemSpec(Spec):
     vehicles: VehicleSpec = VehicleSpec()
     energy_supply: EnergySupplySpec
     schedule: ScheduleSpec = AutonomousSchedule(kind="autonomous")
-    #: which field-task a vehicle works next (the DES's dispatch registry, :mod:`fleetsim.sim.dispatch`)
-    dispatch: Literal["slot_then_field"] = "slot_then_field"
+    #: which field-task a vehicle works next (the DES's dispatch registry, :mod:`fleetsim.sim.dispatch`): the
+    #: study's ``slot_then_field`` (every vehicle on the current field) or ``split_fields`` (each vehicle on a field
+    #: of its own within the slot, nearest first; needs ``field_runs: until_complete``)
+    dispatch: Literal["slot_then_field", "split_fields"] = "slot_then_field"
     charging: ChargingSpec = ChargingSpec()
 
     @model_validator(mode="after")

@@ -56,6 +56,9 @@ def scenarios(draw):
         else:
             choices = get_args(f.annotation) or (False, True)
             model[name] = draw(st.sampled_from(choices))
+    # the split dispatch (issue 12) where runs end at their task's completion (it refuses carry-over runs)
+    if model["field_runs"] == "until_complete" and draw(st.booleans()):
+        sysd["dispatch"] = "split_fields"
     return fields, slots, sysd, mask, season_end_h, ModelOptions(**model)
 
 
