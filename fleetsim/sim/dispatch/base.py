@@ -107,3 +107,45 @@ def open_period(env: simpy.Environment, period: Period):
     return True
 
 
+
+
+class PeriodCalendar:
+    """The calendar process the policies share: period by period, wait for it to open (:func:`open_period`),
+    work it (the policy's ``_work_period(period)`` generator), close it (its ``_period_done()``); when every period
+    is done, ``finished`` and one last ``changed``. The policy holds ``env``, ``periods``, ``changed``,
+    ``before_start`` and ``finished``."""
+
+    env: simpy.Environment
+    periods: list[Period]
+    changed: simpy.Event
+    before_start: bool
+    finished: bool
+
+    def start(self) -> simpy.Process:
+        return self.env.process(self._calendar())
+
+    def _fire(self) -> None:
+        """Fire ``changed`` (and replace it for the next change)."""
+        changed, self.changed = self.changed, self.env.event()
+        changed.succeed()
+
+    def _calendar(self):
+        env = self.env
+        for period in self.periods:
+            if not period.tasks:
+                continue
+            if not (yield from open_period(env, period)):
+                return  # never workable within the weather record: the rest stays unfinished
+            self.before_start = False
+            yield from self._work_period(period)
+            period.done_h = env.now
+            self._period_done()
+        self.finished = True
+        self._fire()
+
+    def _work_period(self, period: Period):  # pragma: no cover - every policy has its own
+        raise NotImplementedError
+        yield
+
+    def _period_done(self) -> None:  # pragma: no cover - every policy has its own
+        raise NotImplementedError

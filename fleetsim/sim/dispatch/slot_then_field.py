@@ -7,12 +7,12 @@ from typing import Any
 
 import simpy
 
-from fleetsim.sim.dispatch.base import Period, open_period, register_dispatch
+from fleetsim.sim.dispatch.base import Period, PeriodCalendar, register_dispatch
 from fleetsim.sim.tasks import FieldTask
 
 
 @register_dispatch("slot_then_field")
-class SlotThenField:
+class SlotThenField(PeriodCalendar):
     """The study's dispatch: one current field-task for the whole fleet (SPEC §3)."""
 
     name = "slot_then_field"
@@ -35,9 +35,6 @@ class SlotThenField:
                 for t in p.tasks:
                     t.carry_over = True
 
-    def start(self) -> simpy.Process:
-        return self.env.process(self._calendar())
-
     def next_task(self, vehicle_id: int, now_h: float) -> FieldTask | None:
         """Every vehicle works the fleet's current field-task."""
         return self.current
@@ -50,8 +47,7 @@ class SlotThenField:
         self.current = task
         if task is not None:
             task.opened_h = self.env.now
-        changed, self.changed = self.changed, self.env.event()
-        changed.succeed()
+        self._fire()
         if self.carry_over and self.carried:
             self._hand_over(task)
 
@@ -65,23 +61,15 @@ class SlotThenField:
                 keep.append(process)
         self.carried = keep
 
-    def _calendar(self):
-        env = self.env
-        for period in self.periods:
-            if not period.tasks:
-                continue
-            if not (yield from open_period(env, period)):
-                return  # never workable within the weather record: the rest stays unfinished
-            self.before_start = False
-            for task in period.tasks:
-                self._set_current(task)
-                yield task.done
-                if not task.defn.extra:
-                    period.tasks_done_h = env.now
-                if self.carry_over:
-                    self.carried.extend(task.carried)
-            period.done_h = env.now
-            self._set_current(None)
-        self.finished = True
-        changed, self.changed = self.changed, env.event()
-        changed.succeed()
+    def _work_period(self, period: Period):
+        """One field-task after the other, the whole fleet on each."""
+        for task in period.tasks:
+            self._set_current(task)
+            yield task.done
+            if not task.defn.extra:
+                period.tasks_done_h = self.env.now
+            if self.carry_over:
+                self.carried.extend(task.carried)
+
+    def _period_done(self) -> None:
+        self._set_current(None)

@@ -20,7 +20,7 @@ from typing import Any
 
 import simpy
 
-from fleetsim.sim.dispatch.base import Period, open_period, register_dispatch
+from fleetsim.sim.dispatch.base import Period, PeriodCalendar, register_dispatch
 from fleetsim.sim.tasks import FieldTask
 
 
@@ -39,7 +39,7 @@ def slot_groups(period: Period) -> list[list[FieldTask]]:
 
 
 @register_dispatch("split_fields")
-class SplitFields:
+class SplitFields(PeriodCalendar):
     """Each vehicle on a field of its own within the slot, nearest unfinished first."""
 
     name = "split_fields"
@@ -56,9 +56,6 @@ class SplitFields:
         self.changed = env.event()
         self.finished = False
         self.before_start = True
-
-    def start(self) -> simpy.Process:
-        return self.env.process(self._calendar())
 
     def attach(self, tractors: list[Any]) -> None:
         return None
@@ -82,32 +79,22 @@ class SplitFields:
         self.assigned[vehicle_id] = pick
         return pick
 
-    def _fire(self) -> None:
-        changed, self.changed = self.changed, self.env.event()
-        changed.succeed()
-
-    def _calendar(self):
+    def _work_period(self, period: Period):
+        """Slot by slot, all of a slot's field-tasks open together."""
         env = self.env
-        for period in self.periods:
-            if not period.tasks:
-                continue
-            if not (yield from open_period(env, period)):
-                return  # never workable within the weather record: the rest stays unfinished
-            self.before_start = False
-            for group in slot_groups(period):
-                self.open = group
-                for task in group:
-                    task.opened_h = env.now
-                self._fire()
-                left = list(group)
-                while left:
-                    yield env.any_of([t.done for t in left])
-                    left = [t for t in left if t.completed_h is None]
-                    if not group[0].defn.extra:  # (as the study's dispatch: after each of the period's own tasks)
-                        period.tasks_done_h = env.now
-                    self._fire()  # a vehicle whose task is done takes another
-            period.done_h = env.now
-            self.open = []
+        for group in slot_groups(period):
+            self.open = group
+            for task in group:
+                task.opened_h = env.now
             self._fire()
-        self.finished = True
+            left = list(group)
+            while left:
+                yield env.any_of([t.done for t in left])
+                left = [t for t in left if t.completed_h is None]
+                if not group[0].defn.extra:  # (as the study's dispatch: after each of the period's own tasks)
+                    period.tasks_done_h = env.now
+                self._fire()  # a vehicle whose task is done takes another
+
+    def _period_done(self) -> None:
+        self.open = []
         self._fire()
