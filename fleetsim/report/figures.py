@@ -20,6 +20,7 @@ from pathlib import Path
 from matplotlib.figure import Figure
 
 from fleetsim.report.ablation import fig_ablation, is_ablation, write_ablation_tables
+from fleetsim.report.policies import write_policy_table
 from fleetsim.report.fig_energy import energy_factors, energy_table, fig_energy
 from fleetsim.report.fig_seasons import fig_distribution, fig_spring_by_date, fig_time_split
 from fleetsim.report.fig_sweeps import fig_factorial_gains, fig_factorial_panels, fig_sweep
@@ -98,7 +99,7 @@ def make_report(out_dir: Path, *, formats: Sequence[str] = ("png",),
         log.info("skipping %s", exc)
         return []
     figdir = Path(out_dir) / "figures"
-    written: list[Path] = list(write_ablation_tables(res))
+    written: list[Path] = [*write_ablation_tables(res), *write_policy_table(res)]
     if progress is not None:
         progress(f"drawing figures into {figdir} …")
     for stem, fig in draw_figures(res):
