@@ -3,11 +3,11 @@
 # charger per vehicle, 5; BES*: 5 chargers and N_B = 4), each under the study's dispatch and under each new
 # policy, one at a time. Every variant runs on the same seasons, so fleetsim report writes policies.csv: the paired
 # per-season differences against the study's policy (mean, median, bootstrap 95 % interval) and the completion
-# rates. Policies built so far: dispatch split_fields. It needs runs that end when their task is done, so the
+# rates. Policies built so far: dispatch split_fields, charging opportunistic (threshold_soc 0.5). It needs runs that end when their task is done, so the
 # authors' model runs here with field_runs: until_complete (its carry-over runs hand a vehicle to the fleet's one
 # next task).
 name: policies
-description: Operating policies (dispatch) against the study's, paired per season (issue 12).
+description: Operating policies (dispatch, charging) against the study's, paired per season (issue 12).
 farm: farms/uppsala_200ha.yaml
 weather: weather/uppsala
 seasons: all
@@ -34,3 +34,4 @@ sweep:
   mode: one_at_a_time
   parameters:
     dispatch: [slot_then_field, split_fields]
+    charging.kind: [profile, proportional, opportunistic]

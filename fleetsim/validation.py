@@ -85,8 +85,10 @@ def config_error_from(
     raw_loc = tuple(err.get("loc", ()))
     loc = _user_loc(raw_loc, data, top_kind)
     kind = err["type"]
-    if kind == "union_tag_invalid" and str((err.get("ctx") or {}).get("discriminator", "")).endswith("()"):
-        loc = (*loc, "kind")  # a callable discriminator (an experiment's kind) reads the mapping's 'kind'
+    if kind == "union_tag_invalid":  # the field at fault is the tag: 'charging.kind', not 'charging'
+        discriminator = str((err.get("ctx") or {}).get("discriminator", ""))
+        # (a callable discriminator, an experiment's kind, reads the mapping's 'kind')
+        loc = (*loc, "kind" if discriminator.endswith("()") else discriminator.strip("'"))
     path = field_path(loc, data)
     if prefix:
         path = f"{prefix}.{path}" if path != "(top level)" else prefix

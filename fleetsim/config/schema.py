@@ -396,6 +396,21 @@ class ChargingSpec(Spec):
     kind: Literal["profile", "proportional", "full_window"] = "profile"
 
 
+class OpportunisticChargingSpec(ChargingSpec):
+    """Charge when waiting anyway (issue 12, policy 1; docs/policies.md): back at the farm after a run, replenish
+    only below ``threshold_soc`` of the full store (a store too low for the next run is replenished whatever it
+    says); when the soil turns unworkable, or a manned vehicle's night's rest begins, top the store up to full
+    while waiting. Sessions in proportion to what they put back (L2020 Eq. 15)."""
+
+    kind: Literal["opportunistic"] = "opportunistic"  # type: ignore[assignment]
+    #: below this share of the full store a vehicle replenishes after its run [-]
+    threshold_soc: Annotated[float, Field(gt=0, le=1, strict=True)] = 0.5
+
+
+#: A system's charging policy, by its ``kind``.
+AnyChargingSpec = Annotated[ChargingSpec | OpportunisticChargingSpec, Field(discriminator="kind")]
+
+
 class SystemSpec(Spec):
     """A system: a fleet of vehicles, their energy supply, schedule, dispatch and charging policies."""
 
@@ -407,7 +422,7 @@ class SystemSpec(Spec):
     #: study's ``slot_then_field`` (every vehicle on the current field) or ``split_fields`` (each vehicle on a field
     #: of its own within the slot, nearest first; needs ``field_runs: until_complete``)
     dispatch: Literal["slot_then_field", "split_fields"] = "slot_then_field"
-    charging: ChargingSpec = ChargingSpec()
+    charging: AnyChargingSpec = ChargingSpec()
 
     @model_validator(mode="after")
     def _compatible(self) -> SystemSpec:

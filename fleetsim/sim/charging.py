@@ -41,6 +41,10 @@ class ChargingPolicy(Protocol):
         h/L] (L2020 Eq. 15 per kWh: 1 / (P_C η_charger); a pump: 1 / flow)."""
         ...
 
+    # optional: ``charge_while_waiting(vehicle, now_h) -> bool`` — asked when a vehicle at the farm with a store
+    # that is not full is about to wait for workable soil or rest; True replenishes it first (a policy without the
+    # method never does: the study's)
+
 
 #: Policy classes by kind; each is built from the system's charging spec (``cls(spec)``).
 CHARGING_POLICIES: Registry[Callable[[ChargingSpec], ChargingPolicy]] = Registry(
@@ -90,6 +94,36 @@ class FullWindowCharging:
 
     def session_h(self, amount_back: float, amount_full: float, h_per_unit: float) -> float:
         return amount_full * h_per_unit
+
+
+def store_fraction(store: Any, full: Any) -> float:
+    """The share of the full store left [-]: the smallest over the store's fields that a full store holds (the
+    battery, the tank, or both for a series hybrid)."""
+    return min(s / f for s, f in zip(store, full, strict=True) if f > 0)
+
+
+@register_charging_policy("opportunistic")
+class OpportunisticCharging:
+    """Charge when waiting anyway (issue 12, policy 1): after a run only below ``threshold_soc`` of the full store;
+    at the start of a weather wait or a manned night's rest, up to full. Sessions in proportion to what they put
+    back (L2020 Eq. 15)."""
+
+    kind = "opportunistic"
+
+    def __init__(self, spec: Any) -> None:
+        self.spec = spec
+        self.threshold = spec.threshold_soc
+
+    def when_to_leave(self, vehicle: Any, now_h: float) -> bool:
+        return store_fraction(vehicle.store, vehicle.powertrain.full_store()) < self.threshold
+
+    def charge_while_waiting(self, vehicle: Any, now_h: float) -> bool:
+        """Whether ``vehicle``, at the farm and about to wait for workable soil or through its rest, replenishes
+        first (the tractor asks only when its store is not full)."""
+        return True
+
+    def session_h(self, amount_back: float, amount_full: float, h_per_unit: float) -> float:
+        return amount_back * h_per_unit
 
 
 #: The policy of a supply built without one (tests, examples): the physical rule.

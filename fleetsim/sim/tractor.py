@@ -39,6 +39,9 @@ MIN_RUN_H = 1e-9
 #: What :meth:`Tractor._wait_before_run` returns when the dispatcher has finished: the process ends.
 _FINISHED = object()
 
+#: What :meth:`Tractor._wait_before_run` returns when the charging policy replenishes before a wait.
+_REPLENISH = object()
+
 
 @dataclass(frozen=True)
 class Schedule:
@@ -93,6 +96,7 @@ class Tractor(CarryOverRuns):
         self.dispatcher = dispatcher
         self.supply = supply
         self.charging = charging
+        self._charge_while_waiting = getattr(charging, "charge_while_waiting", None)
         self.ledger = ledger
         self.account = ledger.accounts[vehicle_id]
         self.trips = trips
@@ -160,7 +164,10 @@ class Tractor(CarryOverRuns):
             if wait is not None:
                 if wait is _FINISHED:
                     return
-                yield wait
+                if wait is _REPLENISH:
+                    yield from self._replenish()
+                else:
+                    yield wait
                 continue
             trip = trips[task.defn.field_n]
             cap_h = self._schedule_cap_h(task, trip)
@@ -198,20 +205,32 @@ class Tractor(CarryOverRuns):
         if self._manned:
             rest_until_h = self._manned_gate()
             if rest_until_h is not None:
+                if self._charges_before_wait(now):
+                    return _REPLENISH
                 set_state(vid, REST, now)
                 return env.timeout(rest_until_h - now)
         elif self._counter:
             rest_until_h = self.schedule.closed_until(now)
             if rest_until_h is not None:
+                if self._charges_before_wait(now):
+                    return _REPLENISH
                 set_state(vid, REST, now)
                 return env.timeout_at(rest_until_h)
         workable_h = self._next_workable_h(task, now)
         if workable_h > now:
+            if self._charges_before_wait(now):
+                return _REPLENISH
             set_state(vid, WEATHER, now)
             if workable_h == math.inf:
                 return disp.changed
             return env.timeout(workable_h - now) | disp.changed
         return None
+
+    def _charges_before_wait(self, now_h: float) -> bool:
+        """Whether the charging policy replenishes the store (not full) before a wait begins (its optional
+        ``charge_while_waiting``; never under the study's policies)."""
+        ask = self._charge_while_waiting
+        return ask is not None and self.store != self._full and ask(self, now_h)
 
     @staticmethod
     def _next_workable_h(task, now_h: float) -> float:

@@ -56,6 +56,9 @@ def scenarios(draw):
         else:
             choices = get_args(f.annotation) or (False, True)
             model[name] = draw(st.sampled_from(choices))
+    # the opportunistic charging policy (issue 12): runs go on with what the store has, waits top it up
+    if draw(st.booleans()):
+        sysd["charging"] = {"kind": "opportunistic", "threshold_soc": draw(st.sampled_from((0.1, 0.5, 0.9, 1.0)))}
     # the split dispatch (issue 12) where runs end at their task's completion (it refuses carry-over runs)
     if model["field_runs"] == "until_complete" and draw(st.booleans()):
         sysd["dispatch"] = "split_fields"
