@@ -26,13 +26,17 @@ def policy_results(tmp_path_factory):
 
 def test_each_variant_is_paired_season_by_season_with_the_study_policy(policy_results):
     table = policy_table(policy_results)
-    assert list(table["system"]) == ["CC", "BES*"] and set(table["variant"]) == {"split_fields"}
-    assert (table["reference"] == "slot_then_field").all() and (table["n_pairs"] == 3).all()
+    dispatch = table[table["path"] == "dispatch"]
+    charging = table[table["path"] == "charging.kind"]
+    assert list(dispatch["system"]) == ["CC", "BES*"] and set(dispatch["variant"]) == {"split_fields"}
+    assert (dispatch["reference"] == "slot_then_field").all() and (charging["reference"] == "profile").all()
+    assert set(charging["variant"]) == {"proportional", "opportunistic"} and (table["n_pairs"] == 3).all()
     runs = policy_results.ok
     for _, row in table.iterrows():
-        mine = runs[runs["system"] == row["system"]]
-        ref = mine[mine["dispatch"] == "slot_then_field"].set_index("season")
-        var = mine[mine["dispatch"] == "split_fields"].set_index("season")
+        other = "charging.kind" if row["path"] == "dispatch" else "dispatch"
+        mine = runs[(runs["system"] == row["system"]) & runs[other].isna()]
+        ref = mine[mine[row["path"]] == row["reference"]].set_index("season")
+        var = mine[mine[row["path"]] == row["variant"]].set_index("season")
         for m in METRICS:
             d = (var[m] - ref[m]).dropna()
             assert row[f"d_{m}_mean"] == pytest.approx(d.mean(), abs=1e-12)
