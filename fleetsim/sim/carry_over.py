@@ -94,9 +94,11 @@ class CarryOverRuns:
         """The fleet's current task changed while this vehicle is out (carry-over): go on with ``task`` (None: no
         task until the next one opens; the run goes on idle). Returns whether the vehicle is still out.
 
-        The segment in progress ends now (or is dropped if the vehicle has not arrived yet). fleetsim's one addition
-        to the authors' field server: if the new task's power would spend the energy needed to drive home from its
-        field, the run ends earlier (the vehicle is interrupted with its new leave time).
+        The segment in progress ends now (or is dropped if the vehicle has not arrived yet). fleetsim's additions to
+        the authors' field server: if the new task's power would spend the energy needed to drive home from its
+        field, the run ends earlier; under a manned calendar window it also ends in time to be home from the new
+        field when the window closes, and if that time has passed the vehicle goes home from the field it worked
+        last instead (the vehicle is interrupted when its arrival home comes earlier).
         """
         segs = self._segs
         if not segs or self._leave <= now_h:
@@ -115,6 +117,18 @@ class CarryOverRuns:
         home = self.trips[basis.defn.field_n]
         left = self._budget_kwh - used - home.wheel_energy_kwh
         limit = seg_start + max(left, 0.0) / power
+        if self._manned and task is not None:
+            # a manned driver is home from the field it goes on to when the day's window closes; with no time
+            # left for that, it goes home now from the field it worked last
+            window_leave = self.window_end_h - home.time_h
+            if window_leave <= seg_start:
+                task = None
+                if seg_start < self._leave:
+                    self._leave = seg_start
+                    self.ledger.move_last(self.id, self._leave)
+                limit = self._leave
+            elif window_leave < limit:
+                limit = window_leave
         if limit < self._leave:
             self._leave = max(limit, seg_start)
             self.ledger.move_last(self.id, self._leave)

@@ -102,3 +102,27 @@ def test_random_scenarios_keep_their_invariants(case):
             for d in np.unique(day):
                 first = starts[day == d].min()
                 assert ends[day == d].max() <= min(first + h, (d + 1) * 24) + 1e-6
+
+
+def test_a_manned_carry_over_run_is_home_when_its_window_closes():
+    """Found by the property test above (a manned 6-h calendar window, carry-over runs): a run carried over to a
+    farther field drove home 0.7 min after the window closed. Carried runs now end in time to be home from the
+    field they go on to, or go home from the field worked last."""
+    fields = ((1, 5.0, 1.0), (2, 1.0, 2.0), (3, 1.0, 1.0))
+    sysd = {"name": "S", "vehicles": {"count": 2, "battery": {"rated_kwh": 100}},
+            "energy_supply": {"kind": "conductive", "chargers": 1, "charger_power_kw": 100},
+            "schedule": {"kind": "manned", "hours_per_day": 6}}
+    model = ModelOptions(road_speed="authors_constant", working_day="calendar", field_runs="fixed_carry_over",
+                         battery_run="eq2_window")
+    farm, spec = apply_model(tiny_farm(fields=fields, slots=(("spring", "plough"),)), system(sysd), model)
+    season = WeatherSeason("h", 2001, "03-16", np.zeros(N_HOURS), np.full(12, 8.0), np.full(12, 0.5), 30.0)
+    mask = np.repeat(np.random.default_rng(0).random(N_HOURS // 6) < 0.5, 6)
+    res = run_scenario_year(farm, spec, season, soil=soil_from_mask(mask), model=model)
+    s = res.states
+    moving = np.isin(s["state"], ["transport", "field_work"])
+    for v in range(2):
+        sel = moving & (s["vehicle"] == v)
+        starts, ends = s["start_h"][sel], s["end_h"][sel]
+        day = np.floor(starts / 24 + 1e-12).astype(int)
+        for d in np.unique(day):
+            assert ends[day == d].max() <= min(starts[day == d].min() + 6, (d + 1) * 24) + 1e-6
