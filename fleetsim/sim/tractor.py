@@ -6,8 +6,9 @@ Repeat until no work is left: (1) no open field-task → ``idle``; (2) the sched
 back (``transport``); (7) if the charging policy says so, queue and recharge, swap or refuel (``charge_queue``,
 ``charge``).
 The process asks its policies at these decision points — the dispatcher which task (1), the charging policy
-whether to replenish (7), the supply how (7) — and physics (precomputed per scenario) how long and how much; it
-never tests which class it holds. Steps (4)–(6) are one timeout (the task interrupts it when the fleet completes
+whether to replenish (7) and, if it has the optional question, whether to replenish before a wait (2, 3), the
+supply how (7) — and physics (precomputed per scenario) how long and how much; it never tests which class it
+holds. Steps (4)–(6) are one timeout (the task interrupts it when the fleet completes
 the task first; a carry-over run, when the dispatcher brings its arrival home forward) and (7) is one more (the
 supply's queue is scheduled on arrival): a scenario-year costs about two SimPy events per replenishment
 (docs/performance.md).
