@@ -29,6 +29,7 @@ min (how much the machine moved during the bench).
 from __future__ import annotations
 
 import functools
+import gc
 import logging
 import math
 import resource
@@ -80,8 +81,8 @@ RAW_TIMEOUTS = 100_000
 #: Bare timeouts per burst between two scenario-years (:meth:`RawRates.interleaved`; about 10–30 ms).
 RAW_BURST = 10_000
 
-def raw_simpy_timeouts_per_s(n_timeouts: int = 200_000, n_processes: int = 4) -> float:
-    """Throughput of bare ``yield env.timeout(1)`` loops in plain SimPy [events/s]."""
+def raw_timeout_env(n_timeouts: int, n_processes: int = 4) -> tuple[simpy.Environment, int]:
+    """The raw benchmark: ``n_processes`` bare ``yield env.timeout(1)`` loops, ready to run, and their timeouts."""
     per = n_timeouts // n_processes
 
     def loop(env: simpy.Environment):
@@ -91,9 +92,15 @@ def raw_simpy_timeouts_per_s(n_timeouts: int = 200_000, n_processes: int = 4) ->
     env = simpy.Environment()
     for _ in range(n_processes):
         env.process(loop(env))
+    return env, per * n_processes
+
+
+def raw_simpy_timeouts_per_s(n_timeouts: int = 200_000, n_processes: int = 4) -> float:
+    """Throughput of bare ``yield env.timeout(1)`` loops in plain SimPy [events/s] (:func:`raw_timeout_env`)."""
+    env, n = raw_timeout_env(n_timeouts, n_processes)
     t0 = time.perf_counter()
     env.run()
-    return per * n_processes / (time.perf_counter() - t0)
+    return n / (time.perf_counter() - t0)
 
 
 class RawRates:
@@ -225,7 +232,7 @@ def bench_base_case(n_seasons: int | None = 10, experiment: Path | None = None, 
 def count_bytecodes(block: Callable[[], Any]) -> tuple[Any, int]:
     """Run ``block`` under ``sys.settrace`` with opcode events and count the bytecodes it executes (Python code
     only: C functions count as the one call that enters them). Deterministic: the same code on the same input
-    gives the same count on any machine, at ~50× the run's time."""
+    gives the same count on any machine, at ~50× the run's time (the garbage collector is held off meanwhile)."""
     count = 0
 
     def tracer(frame, event, arg):
@@ -236,30 +243,25 @@ def count_bytecodes(block: Callable[[], Any]) -> tuple[Any, int]:
             count += 1
         return tracer
 
+    # no collection during the count: it would finalise generators of earlier runs (their bytecodes counted here)
+    gc.collect()
+    was_enabled = gc.isenabled()
+    gc.disable()
     previous = sys.gettrace()
     sys.settrace(tracer)
     try:
         out = block()
     finally:
         sys.settrace(previous)
+        if was_enabled:
+            gc.enable()
     return out, count
 
 
 def raw_timeout_bytecodes(n_timeouts: int = 4_000, n_processes: int = 4) -> float:
-    """Bytecodes per bare ``yield env.timeout(1)`` of :func:`raw_simpy_timeouts_per_s`'s loop [-]."""
-    per = n_timeouts // n_processes
-
-    def loop(env: simpy.Environment):
-        for _ in range(per):
-            yield env.timeout(1.0)
-
-    def block() -> None:
-        env = simpy.Environment()
-        for _ in range(n_processes):
-            env.process(loop(env))
-        env.run()
-
-    return count_bytecodes(block)[1] / (per * n_processes)
+    """Bytecodes per bare ``yield env.timeout(1)`` of the raw benchmark (:func:`raw_timeout_env`) [-]."""
+    env, n = raw_timeout_env(n_timeouts, n_processes)
+    return count_bytecodes(env.run)[1] / n
 
 
 def bench_bytecodes(season: int = 1, systems: Sequence[str] | None = None, experiment: Path | None = None,

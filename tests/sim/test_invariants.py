@@ -91,17 +91,21 @@ def test_random_scenarios_keep_their_invariants(case):
         sel = s["vehicle"] == v
         assert np.allclose(s["end_h"][sel][:-1], s["start_h"][sel][1:])
     if sysd.get("schedule", {}).get("kind") == "manned" and model.working_day == "calendar":
-        # driving and field work of a calendar day lie within h hours of that day's first departure and before
-        # midnight (queueing for a busy charger may run past the window; nothing else does)
-        h = sysd["schedule"]["hours_per_day"]
-        moving = np.isin(s["state"], ["transport", "field_work"])
-        for v in range(len(res.vehicles)):
-            sel = moving & (s["vehicle"] == v)
-            starts, ends = s["start_h"][sel], s["end_h"][sel]
-            day = np.floor(starts / 24 + 1e-12).astype(int)
-            for d in np.unique(day):
-                first = starts[day == d].min()
-                assert ends[day == d].max() <= min(first + h, (d + 1) * 24) + 1e-6
+        assert_within_manned_windows(res, sysd["schedule"]["hours_per_day"])
+
+
+def assert_within_manned_windows(res, h: float) -> None:
+    """Driving and field work of a calendar day lie within ``h`` hours of that day's first departure and before
+    midnight (queueing for a busy charger may run past the window; nothing else does)."""
+    s = res.states
+    moving = np.isin(s["state"], ["transport", "field_work"])
+    for v in range(len(res.vehicles)):
+        sel = moving & (s["vehicle"] == v)
+        starts, ends = s["start_h"][sel], s["end_h"][sel]
+        day = np.floor(starts / 24 + 1e-12).astype(int)
+        for d in np.unique(day):
+            first = starts[day == d].min()
+            assert ends[day == d].max() <= min(first + h, (d + 1) * 24) + 1e-6
 
 
 def test_a_manned_carry_over_run_is_home_when_its_window_closes():
@@ -118,11 +122,4 @@ def test_a_manned_carry_over_run_is_home_when_its_window_closes():
     season = WeatherSeason("h", 2001, "03-16", np.zeros(N_HOURS), np.full(12, 8.0), np.full(12, 0.5), 30.0)
     mask = np.repeat(np.random.default_rng(0).random(N_HOURS // 6) < 0.5, 6)
     res = run_scenario_year(farm, spec, season, soil=soil_from_mask(mask), model=model)
-    s = res.states
-    moving = np.isin(s["state"], ["transport", "field_work"])
-    for v in range(2):
-        sel = moving & (s["vehicle"] == v)
-        starts, ends = s["start_h"][sel], s["end_h"][sel]
-        day = np.floor(starts / 24 + 1e-12).astype(int)
-        for d in np.unique(day):
-            assert ends[day == d].max() <= min(starts[day == d].min() + 6, (d + 1) * 24) + 1e-6
+    assert_within_manned_windows(res, 6)

@@ -20,10 +20,10 @@ from typing import Any
 from fleetsim.batch.kinds.base import PlanOptions
 from fleetsim.batch.kinds.sizing.units import SizingContext
 from fleetsim.batch.outdir import check_out_dir
+from fleetsim.config.experiment import resolve_path
 from fleetsim.config.load import read_yaml
 from fleetsim.config.sizing import SizingExperimentSpec
 from fleetsim.exceptions import ConfigError
-from fleetsim.paths import REPO_ROOT
 from fleetsim.powertrain.series_hybrid import duty_cycle as dc
 from fleetsim.powertrain.series_hybrid.dp import soc_grid
 from fleetsim.powertrain.series_hybrid.model import (
@@ -112,14 +112,10 @@ def _check_spec(spec: SizingExperimentSpec, data: dict[str, Any], path: Path) ->
 
 
 def _resolve(value: str, relative_to: Path) -> Path:
-    """A path in the file: absolute, or relative to the working folder, the file's folder, the repository."""
-    p = Path(value)
-    if p.is_absolute():
-        return p
-    for base in (Path.cwd(), relative_to.parent, REPO_ROOT):
-        if (base / p).exists():
-            return base / p
-    return relative_to.parent / p
+    """A path in the file, found as :func:`~fleetsim.config.experiment.resolve_path` finds it; one found nowhere
+    is taken relative to the file's folder (where the error message says it was looked for)."""
+    found = resolve_path(value, relative_to, must_exist=False)
+    return found if found.is_absolute() or found.exists() else relative_to.parent / found
 
 
 def _inputs(spec: SizingExperimentSpec, path: Path) -> tuple[SeriesHybridParameters, SizingGrid, DutyCycle]:
