@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from fleetsim.config.experiment import Experiment, SweepPoint
 from fleetsim.exceptions import ConfigError
 from fleetsim.inputs.checks import check_field_operations
+from fleetsim.sim.charging import charging_supports_carry_over
 from fleetsim.sim.dispatch import supports_carry_over
 from fleetsim.sim.scenario import unreachable_task
 
@@ -31,14 +32,21 @@ def check_experiment(exp: Experiment, points: Sequence[SweepPoint]) -> None:
 
 
 def check_dispatch(exp: Experiment, points: Sequence[SweepPoint]) -> None:
-    """A dispatch policy that cannot run the authors' carry-over field runs (``field_runs: fixed_carry_over``, the
-    ``lagnelov2020`` profile's) is refused with them."""
+    """A dispatch or charging policy that cannot run the authors' carry-over field runs (``field_runs:
+    fixed_carry_over``, the ``lagnelov2020`` profile's) is refused with them."""
     for p in points:
         if p.model.field_runs == "fixed_carry_over" and not supports_carry_over(p.system.dispatch):
             raise ConfigError(
                 exp.path, f"systems[{p.system.name}].dispatch", p.system.dispatch,
                 "this dispatch policy needs runs that end when their task is done: set model_options: "
                 "{field_runs: until_complete} (or model_profile: physical); the model profile "
+                f"{exp.spec.model_profile!r} carries runs over to the fleet's one next task",
+            )
+        if p.model.field_runs == "fixed_carry_over" and not charging_supports_carry_over(p.system, p.model):
+            raise ConfigError(
+                exp.path, f"systems[{p.system.name}].charging.kind", p.system.charging.kind,
+                "this charging policy plans each run on departure and needs runs that end when their task is done: "
+                "set model_options: {field_runs: until_complete} (or model_profile: physical); the model profile "
                 f"{exp.spec.model_profile!r} carries runs over to the fleet's one next task",
             )
 

@@ -407,8 +407,25 @@ class OpportunisticChargingSpec(ChargingSpec):
     threshold_soc: Annotated[float, Field(gt=0, le=1, strict=True)] = 0.5
 
 
+class QueueAwareChargingSpec(ChargingSpec):
+    """Queue-aware charging (issue 12, policy 2; docs/policies.md): on leaving for a field a vehicle foresees the
+    queue at the farm's chargers (or swap rack) from the sessions booked and the arrivals the fleet has announced;
+    when it would queue it may work longer, down to ``reserve_soc`` instead of the battery's ``soc_min`` (always
+    keeping the energy to drive home), or leave earlier — never before ``earliest_leave_fraction`` of its planned
+    run — when that lowers the fleet's foreseen queue hours plus the road time a shorter run costs. Sessions in
+    proportion to what they put back (L2020 Eq. 15). Battery-electric fleets with conductive charging or an
+    unlimited battery-exchange station; runs that end when their task is done (``field_runs: until_complete``)."""
+
+    kind: Literal["queue_aware"] = "queue_aware"  # type: ignore[assignment]
+    #: the lowest state of charge a vehicle works down to when it foresees a queue (≤ the battery's soc_min) [-]
+    reserve_soc: Annotated[float, Field(ge=0, lt=1, strict=True)] = 0.1
+    #: a vehicle never leaves the field before this share of its planned run [-]
+    earliest_leave_fraction: Annotated[float, Field(gt=0, le=1, strict=True)] = 0.5
+
+
 #: A system's charging policy, by its ``kind``.
-AnyChargingSpec = Annotated[ChargingSpec | OpportunisticChargingSpec, Field(discriminator="kind")]
+AnyChargingSpec = Annotated[ChargingSpec | OpportunisticChargingSpec | QueueAwareChargingSpec,
+                            Field(discriminator="kind")]
 
 
 class SystemSpec(Spec):
@@ -434,4 +451,24 @@ class SystemSpec(Spec):
             raise ValueError(f"a diesel fleet needs energy_supply kind 'pump', not {kind!r}")
         if pt == "series_hybrid" and kind != "pump_and_charger":
             raise ValueError(f"a series_hybrid fleet needs energy_supply kind 'pump_and_charger', not {kind!r}")
+        if isinstance(self.charging, QueueAwareChargingSpec):
+            self._queue_aware_fits()
         return self
+
+    def _queue_aware_fits(self) -> None:
+        """``charging.kind: queue_aware`` foresees a battery-electric fleet's queue at deterministic chargers."""
+        supply = self.energy_supply
+        battery = self.vehicles.battery
+        if self.vehicles.powertrain != "battery_electric" or battery is None:
+            raise ValueError(f"charging.kind 'queue_aware' needs a battery_electric fleet, not "
+                             f"{self.vehicles.powertrain!r}")
+        if supply.kind not in ("conductive", "battery_exchange") or getattr(supply, "swap_stations",
+                                                                            "unlimited") != "unlimited":
+            raise ValueError("charging.kind 'queue_aware' foresees the queue at conductive chargers or at an "
+                             "unlimited battery-exchange station (swap_stations: unlimited), not at "
+                             f"energy_supply kind {supply.kind!r}"
+                             + (f" with swap_stations {supply.swap_stations}" if supply.kind == "battery_exchange"
+                                else ""))
+        if self.charging.reserve_soc > battery.soc_min:
+            raise ValueError(f"charging.reserve_soc ({self.charging.reserve_soc}) must not be above the battery's "
+                             f"soc_min ({battery.soc_min}): the reserve is what a vehicle may use below it")

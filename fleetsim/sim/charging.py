@@ -15,6 +15,7 @@ The system's ``charging`` spec names the policy by its ``kind`` (:class:`fleetsi
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import Any, Protocol, runtime_checkable
 
@@ -126,6 +127,98 @@ class OpportunisticCharging:
         return amount_back * h_per_unit
 
 
+@register_charging_policy("queue_aware")
+class QueueAwareCharging:
+    """Queue-aware charging (issue 12, policy 2; docs/policies.md, "The reserve rule").
+
+    The vehicle's battery window reaches down to ``reserve_soc`` (:func:`store_vehicle`); a run normally holds the
+    energy between ``reserve_soc`` and the battery's ``soc_min`` back, so that it is the study's run (L2020 Eq. 14
+    on the usable window). On leaving for a field (:meth:`plan_run`) the vehicle foresees the supply's queue on its
+    arrival home — the sessions booked and the arrivals the fleet's other vehicles announced — and picks, among its
+    planned run, longer runs into the held-back reserve and shorter runs down to ``earliest_leave_fraction`` of
+    it, the one that gives the least foreseen queue hours of the fleet plus the road time a shorter run costs
+    (its share of a round trip). Every candidate keeps the energy of the trip home, so no vehicle is stranded.
+    Sessions are in proportion to what they put back (L2020 Eq. 15).
+    """
+
+    kind = "queue_aware"
+    #: the authors' carry-over runs cannot be replanned on departure (batch.checks refuses the combination)
+    supports_carry_over = False
+    #: shorter runs tried between the earliest leave and the planned run, and longer runs into the reserve
+    N_EARLIER = 8
+    N_LONGER = 4
+
+    def __init__(self, spec: Any, held_battery_kwh: float = 0.0) -> None:
+        self.spec = spec
+        self.earliest = spec.earliest_leave_fraction
+        self.held_battery_kwh = held_battery_kwh
+        self._out: dict[int, tuple[float, float]] = {}  # vehicle id → announced (arrival home [h], kWh to put back)
+
+    @classmethod
+    def for_system(cls, system: SystemSpec) -> QueueAwareCharging:
+        """The policy of ``system``: it holds back E_R (soc_min − reserve_soc) [kWh] of the widened window."""
+        battery = system.vehicles.battery
+        assert battery is not None  # (the schema refuses queue_aware without a battery)
+        return cls(system.charging, battery.rated_kwh * (battery.soc_min - system.charging.reserve_soc))
+
+    def held_back_wheel_kwh(self, powertrain: Any) -> float:
+        """The reserve at the wheels a normal run keeps [kWh] (the tractor subtracts it from its run limit)."""
+        return self.held_battery_kwh * powertrain.linear_draw().divisor
+
+    def when_to_leave(self, vehicle: Any, now_h: float) -> bool:
+        self._out.pop(vehicle.id, None)  # home: its announcement is over
+        return True
+
+    def session_h(self, amount_back: float, amount_full: float, h_per_unit: float) -> float:
+        return amount_back * h_per_unit
+
+    def plan_run(self, vehicle: Any, task: Any, trip: Any, run_h: float, cap_h: float, now_h: float) -> float:
+        """The field run [h] ``vehicle`` leaving now makes instead of ``run_h`` (the planned run of L2020 Eq. 14 on
+        the usable window, capped at ``cap_h``), and its announced arrival home. Candidates: ``run_h`` itself,
+        longer runs up to the held-back reserve (and ``cap_h``), shorter ones down to ``earliest_leave_fraction``
+        × ``run_h``; the objective is the fleet's foreseen queue hours (:meth:`Supply.foresee_starts`) plus
+        (``run_h`` − run) / ``run_h`` × the round trip's hours; ties keep the planned run."""
+        power_kw = task.op.field_power_kw
+        trip_h = trip.time_h
+        road_kwh = 2.0 * trip.wheel_energy_kwh
+        powertrain, store = vehicle.powertrain, vehicle.store
+        full_kwh = vehicle._full.battery_kwh
+        operation = task.defn.operation
+        others = sorted(v for vid, v in self._out.items() if vid != vehicle.id and v[0] > now_h)
+        extra_h = max(0.0, min(self.held_battery_kwh * powertrain.linear_draw().divisor / power_kw, cap_h - run_h))
+        earliest_h = self.earliest * run_h
+        candidates = [run_h]
+        candidates += [run_h + extra_h * k / self.N_LONGER for k in range(1, self.N_LONGER + 1)] if extra_h else []
+        candidates += [run_h - (run_h - earliest_h) * k / self.N_EARLIER for k in range(1, self.N_EARLIER + 1)]
+        foresee = vehicle.supply.foresee_starts
+        best_h, best_cost, best_need = run_h, math.inf, 0.0
+        for r in candidates:
+            after, _ = powertrain.draw(store, power_kw * r + road_kwh, operation)
+            need = full_kwh - after.battery_kwh
+            arrival = now_h + 2.0 * trip_h + r
+            ahead = [o for o in others if o[0] <= arrival]  # (others first at the same instant: they announced first)
+            queue = ahead + [(arrival, need)] + [o for o in others if o[0] > arrival]
+            starts = foresee(now_h, queue)
+            cost = sum(s - a for s, (a, _n) in zip(starts, queue, strict=True))
+            if r < run_h:
+                cost += (run_h - r) / run_h * 2.0 * trip_h
+            if cost < best_cost - 1e-9:
+                best_h, best_cost, best_need = r, cost, need
+        self._out[vehicle.id] = (now_h + 2.0 * trip_h + best_h, best_need)
+        return best_h
+
+
+def store_vehicle(system: SystemSpec) -> Any:
+    """The vehicle spec the fleet's powertrain is built from: the system's own, except that a queue-aware
+    fleet's battery window reaches down to its ``reserve_soc`` (the policy holds the part below ``soc_min`` back
+    for foreseen queues)."""
+    vehicle = system.vehicles
+    reserve = getattr(system.charging, "reserve_soc", None)
+    if reserve is None or vehicle.battery is None:
+        return vehicle
+    return vehicle.model_copy(update={"battery": vehicle.battery.model_copy(update={"soc_min": reserve})})
+
+
 #: The policy of a supply built without one (tests, examples): the physical rule.
 PROPORTIONAL = ProportionalCharging()
 
@@ -144,7 +237,17 @@ def charging_kind(system: SystemSpec, model: ModelOptions) -> str:
     return "proportional" if system.vehicles.powertrain == "series_hybrid" else model.recharge
 
 
+def charging_supports_carry_over(system: SystemSpec, model: ModelOptions) -> bool:
+    """Whether the charging policy of ``system`` can run the authors' carry-over field runs (model option
+    ``field_runs: fixed_carry_over``); a policy says so with a class attribute ``supports_carry_over`` (default
+    True)."""
+    return bool(getattr(CHARGING_POLICIES.lookup(charging_kind(system, model)), "supports_carry_over", True))
+
+
 def make_charging_policy(system: SystemSpec, model: ModelOptions) -> ChargingPolicy:
-    """The charging policy object of ``system`` under ``model`` (:func:`charging_kind`)."""
+    """The charging policy object of ``system`` under ``model`` (:func:`charging_kind`): ``cls(system.charging)``,
+    or ``cls.for_system(system)`` for a policy class that has that classmethod."""
     kind = charging_kind(system, model)
-    return CHARGING_POLICIES.lookup(kind)(system.charging)
+    factory = CHARGING_POLICIES.lookup(kind)
+    for_system = getattr(factory, "for_system", None)  # a policy that needs more of the system than its spec
+    return for_system(system) if for_system is not None else factory(system.charging)

@@ -29,7 +29,7 @@ from fleetsim.physics.road import authors_road_speed_kmh
 from fleetsim.powertrain import make_powertrain
 from fleetsim.records import RunRecord, TaskRecord, VehicleRecord
 from fleetsim.physics.energy import field_run_time_h
-from fleetsim.sim.charging import make_charging_policy
+from fleetsim.sim.charging import make_charging_policy, store_vehicle
 from fleetsim.sim.dispatch import Period, make_dispatch
 from fleetsim.sim.ledger import STATES, Ledger
 from fleetsim.sim.supplies import SupplyContext, make_supply
@@ -228,7 +228,7 @@ def static_parts(farm: FarmSpec, system: SystemSpec, model: ModelOptions,
     vehicle = system.vehicles
     battery_run = battery_run_of(vehicle, model)
     defs = tuple((d, str(farm.workability.criterion(d.operation))) for d in task_definitions(farm, model.period_end_task))
-    parts = StaticParts(powertrain=make_powertrain(vehicle, farm, draft_factors, battery_run=battery_run),
+    parts = StaticParts(powertrain=make_powertrain(store_vehicle(system), farm, draft_factors, battery_run=battery_run),
                         ops=field_operations(farm, vehicle, draft_factors),
                         trips=road_trips(farm, vehicle, road_speed_of(model)), task_defs=defs, battery_run=battery_run)
     if draft_factors is None:
@@ -317,7 +317,7 @@ def unreachable_task(farm: FarmSpec, system: SystemSpec, model: ModelOptions | N
     vehicle = system.vehicles
     if vehicle.powertrain == "series_hybrid":
         return None
-    powertrain = make_powertrain(vehicle, farm, None, battery_run=battery_run_of(vehicle, model))
+    powertrain = make_powertrain(store_vehicle(system), farm, None, battery_run=battery_run_of(vehicle, model))
     trips = road_trips(farm, vehicle, road_speed_of(model))
     ops = field_operations(farm, vehicle)
     full = powertrain.full_store()

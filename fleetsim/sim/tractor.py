@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import simpy
 
-from fleetsim.exceptions import PhysicsError
+from fleetsim.exceptions import InvariantError, PhysicsError
 from fleetsim.physics.energy import field_run_time_h
 from fleetsim.physics.road import RoadTrip
 from fleetsim.powertrain.base import Powertrain, Store
@@ -36,6 +36,9 @@ _tuple_new = tuple.__new__  # Store(...) without the NamedTuple's keyword-defaul
 
 #: A field run shorter than this is not started (a manned window too short to reach the field and work).
 MIN_RUN_H = 1e-9
+
+#: A vehicle home with less than −this in its store [kWh] ran out on the way (round-off allowed).
+STRANDED_KWH = 1e-9
 
 #: What :meth:`Tractor._wait_before_run` returns when the dispatcher has finished: the process ends.
 _FINISHED = object()
@@ -98,6 +101,10 @@ class Tractor(CarryOverRuns):
         self.supply = supply
         self.charging = charging
         self._charge_while_waiting = getattr(charging, "charge_while_waiting", None)
+        # the policy's optional run planning on departure (queue_aware) and the reserve a normal run keeps [kWh]
+        self._plan_run = getattr(charging, "plan_run", None)
+        held = getattr(charging, "held_back_wheel_kwh", None)
+        self._held_kwh = held(powertrain) if held is not None else 0.0
         self.ledger = ledger
         self.account = ledger.accounts[vehicle_id]
         self.trips = trips
@@ -269,6 +276,8 @@ class Tractor(CarryOverRuns):
                  else self._run_limit_h(task, trip))
         if cap_h < run_h:
             run_h = cap_h
+        if self._plan_run is not None:
+            run_h = self._planned_run_h(task, trip, run_h, cap_h, now)
         trip_h = trip.time_h
         rate = task.op.work_rate_ha_per_h
         start = now + trip_h
@@ -296,6 +305,21 @@ class Tractor(CarryOverRuns):
             self._run = None
             self._book_field_work(task, rate, worked_h)
         self._book_road(2.0 * trip.wheel_energy_kwh)
+        if self._plan_run is not None and self.store.battery_kwh < -STRANDED_KWH:
+            raise InvariantError(f"vehicle {self.id} came home with {self.store.battery_kwh:.6g} kWh: its run on "
+                                 f"field {task.defn.field_n} spent more than its store (a stranded vehicle)")
+
+    def _planned_run_h(self, task, trip: RoadTrip, run_h: float, cap_h: float, now_h: float) -> float:
+        """The charging policy's run in place of ``run_h`` (:meth:`QueueAwareCharging.plan_run`), checked: never
+        longer than the whole store allows with both trips (L2020 Eq. 14 on all of it), nor than ``cap_h``."""
+        planned_h = self._plan_run(self, task, trip, run_h, cap_h, now_h)
+        most_h = field_run_time_h(self._capacity_kwh(task.defn.operation), trip.wheel_energy_kwh,
+                                  task.op.field_power_kw)
+        if not 0.0 < planned_h <= min(most_h, cap_h) * (1.0 + 1e-12):
+            raise InvariantError(f"vehicle {self.id}: the charging policy planned a {planned_h:.6g}-h run on field "
+                                 f"{task.defn.field_n}; the store allows {most_h:.6g} h with both trips, the "
+                                 f"schedule {cap_h:.6g} h")
+        return planned_h
 
     def _replenish(self):
         """Step (7): recharge, swap or refuel — in two halves around one event where the supply books it on
@@ -324,7 +348,7 @@ class Tractor(CarryOverRuns):
         full = self.store == self._full and self.ageing is None
         if full and task.run_limit_h is not None:
             return task.run_limit_h
-        run_h = self._store_run_h(task, trip, self._capacity_kwh(task.defn.operation))
+        run_h = self._store_run_h(task, trip, self._capacity_kwh(task.defn.operation) - self._held_kwh)
         if full:
             task.run_limit_h = run_h
         return run_h
@@ -338,7 +362,7 @@ class Tractor(CarryOverRuns):
 
     def _can_run(self, task, trip: RoadTrip) -> bool:
         """Whether the store holds enough for a field run on ``task`` (L2020 Eq. 14 above :data:`MIN_RUN_H`)."""
-        capacity_kwh = self._capacity_kwh(task.defn.operation)
+        capacity_kwh = self._capacity_kwh(task.defn.operation) - self._held_kwh
         return field_run_time_h(capacity_kwh, trip.wheel_energy_kwh, task.op.field_power_kw) > MIN_RUN_H
 
     def _unreachable(self, task, trip: RoadTrip, capacity_kwh: float) -> None:

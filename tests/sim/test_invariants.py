@@ -56,9 +56,18 @@ def scenarios(draw):
         else:
             choices = get_args(f.annotation) or (False, True)
             model[name] = draw(st.sampled_from(choices))
-    # the opportunistic charging policy (issue 12): runs go on with what the store has, waits top it up
-    if draw(st.booleans()):
+    # the opportunistic charging policy (issue 12): runs go on with what the store has, waits top it up; the
+    # queue-aware one (battery-electric, deterministic supplies, runs that end at their task's completion) plans
+    # each run against the foreseen queue, into its reserve or leaving early
+    queue_aware_fits = (kind == "conductive" or (kind == "battery_exchange" and supply["swap_stations"] == "unlimited")
+                        ) and model["field_runs"] == "until_complete"
+    policy = draw(st.sampled_from(("study", "opportunistic", "queue_aware") if queue_aware_fits
+                                  else ("study", "opportunistic")))
+    if policy == "opportunistic":
         sysd["charging"] = {"kind": "opportunistic", "threshold_soc": draw(st.sampled_from((0.1, 0.5, 0.9, 1.0)))}
+    elif policy == "queue_aware":
+        sysd["charging"] = {"kind": "queue_aware", "reserve_soc": draw(st.sampled_from((0.0, 0.1, 0.2))),
+                            "earliest_leave_fraction": draw(st.sampled_from((0.25, 0.5, 1.0)))}
     # the split dispatch (issue 12) where runs end at their task's completion (it refuses carry-over runs)
     if model["field_runs"] == "until_complete" and draw(st.booleans()):
         sysd["dispatch"] = "split_fields"

@@ -101,6 +101,11 @@ class Supply(Protocol):
         """The supply's own invariants at the end of a run; raises :class:`InvariantError`."""
         ...
 
+    # optional: ``foresee_starts(now_h, arrivals) -> list[float]`` — when the replenishments of vehicles arriving at
+    # ``arrivals`` [(arrival [h], amount to put back)], in arrival order, would start after what is booked now (the
+    # deterministic supplies: conductive, battery exchange with unlimited stations); the queue-aware charging
+    # policy asks it
+
 
 class FifoPool:
     """A first-come-first-served pool of identical units (chargers, pumps, full batteries).

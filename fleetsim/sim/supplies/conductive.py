@@ -49,6 +49,20 @@ class ConductiveCharging(SupplyBase):
         ledger.grid_kwh += need_kwh * self.grid_per_kwh
         ledger.accounts[vehicle.id].charges += 1
 
+    def foresee_starts(self, now_h: float, arrivals: list[tuple[float, float]]) -> list[float]:
+        """When the sessions of vehicles arriving at ``arrivals`` — (arrival [h], battery kWh to put back), in
+        arrival order, all after ``now_h`` — would start, after the sessions booked now (FIFO on the earliest free
+        charger, as :meth:`ScheduledBank.assign` books them)."""
+        free_at = list(self.chargers.free_at)
+        starts = []
+        for arrival_h, need_kwh in arrivals:
+            start_h = min(free_at)
+            unit = free_at.index(start_h)
+            start_h = max(start_h, arrival_h)
+            free_at[unit] = start_h + self._session_h(need_kwh)
+            starts.append(start_h)
+        return starts
+
     def close(self, end_h: float) -> None:
         self.chargers.close(end_h, self.ledger)
 

@@ -109,6 +109,26 @@ class BatteryExchange(SupplyBase):
                 f"{len(self.charging_batteries)} charging, {len(self.swapping)} being fitted)"
             )
 
+    def foresee_starts(self, now_h: float, arrivals: list[tuple[float, float]]) -> list[float]:
+        """When the swaps of vehicles arriving at ``arrivals`` — (arrival [h], battery kWh their depleted battery
+        needs), in arrival order, after ``now_h`` — would start (unlimited stations): each takes the battery full
+        earliest — those in the store now, those charging and not promised, then those the vehicles ahead of it
+        bring in — and its depleted battery queues for the earliest free charger at its swap end."""
+        ready = [now_h] * len(self.store_full.free) + sorted(t for t, _seq, _b in self._future)
+        heapify(ready)
+        free_at = list(self.chargers.free_at)
+        starts = []
+        for arrival_h, need_kwh in arrivals:
+            start_h = max(arrival_h, heappop(ready)) if ready else math.inf
+            starts.append(start_h)
+            charger_h = min(free_at)
+            unit = free_at.index(charger_h)
+            charged_h = max(charger_h, start_h + self.swap_h)
+            charged_h += self.charging.session_h(need_kwh, self.full.battery_kwh, self.h_per_kwh)
+            free_at[unit] = charged_h
+            heappush(ready, charged_h)
+        return starts
+
     # ------------------------------------------------------------------ the steps both disciplines share
     def _fit(self, vehicle: Any, battery: Battery) -> Battery:
         """The swap is done: the vehicle leaves with ``battery``; its old one (returned) waits for a charger."""
