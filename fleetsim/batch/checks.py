@@ -15,6 +15,7 @@ from fleetsim.exceptions import ConfigError
 from fleetsim.inputs.checks import check_field_operations
 from fleetsim.sim.charging import charging_supports_carry_over
 from fleetsim.sim.dispatch import supports_carry_over
+from fleetsim.sim.supplies import supply_supports_carry_over
 from fleetsim.sim.scenario import unreachable_task
 
 
@@ -41,6 +42,13 @@ def check_dispatch(exp: Experiment, points: Sequence[SweepPoint]) -> None:
                 "this dispatch policy needs runs that end when their task is done: set model_options: "
                 "{field_runs: until_complete} (or model_profile: physical); the model profile "
                 f"{exp.spec.model_profile!r} carries runs over to the fleet's one next task",
+            )
+        if p.model.field_runs == "fixed_carry_over" and not supply_supports_carry_over(p.system.energy_supply):
+            raise ConfigError(
+                exp.path, f"systems[{p.system.name}].energy_supply.kind", p.system.energy_supply.kind,
+                "this supply stops each run where its battery ends and needs runs that end when their task is "
+                "done: set model_options: {field_runs: until_complete} (or model_profile: physical); the model "
+                f"profile {exp.spec.model_profile!r} carries runs over to the fleet's one next task",
             )
         if p.model.field_runs == "fixed_carry_over" and not charging_supports_carry_over(p.system, p.model):
             raise ConfigError(

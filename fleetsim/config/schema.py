@@ -361,8 +361,33 @@ class PumpAndChargerSpec(Spec):
     charger_efficiency: Fraction = _D["charger_efficiency"]
 
 
+class MobileExchangeSpec(Spec):
+    """Mobile battery exchange (issue 12, policy 4; docs/policies.md): ``service_vehicles`` service vehicles carry
+    up to ``batteries_carried`` charged batteries from the farm's station to the field where a tractor's battery
+    runs low, swap them there (``swap_time_min`` each) and bring the depleted ones back to the station's
+    ``chargers``. A tractor stays in the field between batteries; it drives home only when its task is done, the
+    soil turns unworkable or it moves to another field. ``spare_batteries`` full batteries are at the station at
+    the start, besides the tractors' own. The service vehicle drives at ``service_speed_kmh`` and uses
+    ``service_kwh_per_km`` of grid-charged battery energy (``service_powertrain: electric``) or
+    ``service_l_per_km`` of diesel (``diesel``); its own charging or refuelling takes no time (assumed)."""
+
+    kind: Literal["mobile_exchange"]
+    chargers: Annotated[int, Field(ge=1, le=100, strict=True)] = 1
+    charger_power_kw: PositiveFloat = _D["vehicle_power_kw"]
+    charger_efficiency: Fraction = _D["charger_efficiency"]
+    spare_batteries: Annotated[int, Field(ge=1, le=1000, strict=True)] = 2
+    swap_time_min: NonNegativeFloat = 10.0
+    service_vehicles: Annotated[int, Field(ge=1, le=20, strict=True)] = 1
+    batteries_carried: Annotated[int, Field(ge=1, le=20, strict=True)] = 2
+    service_speed_kmh: PositiveFloat = 40.0
+    service_powertrain: Literal["electric", "diesel"] = "electric"
+    service_kwh_per_km: NonNegativeFloat = 0.5
+    service_l_per_km: NonNegativeFloat = 0.15
+
+
 EnergySupplySpec = Annotated[
-    ConductiveChargingSpec | BatteryExchangeSpec | PumpSpec | PumpAndChargerSpec, Field(discriminator="kind")
+    ConductiveChargingSpec | BatteryExchangeSpec | PumpSpec | PumpAndChargerSpec | MobileExchangeSpec,
+    Field(discriminator="kind"),
 ]
 
 
@@ -446,7 +471,10 @@ class SystemSpec(Spec):
         kind = self.energy_supply.kind
         pt = self.vehicles.powertrain
         if pt == "battery_electric" and kind in ("pump", "pump_and_charger"):
-            raise ValueError(f"a battery_electric fleet needs 'conductive' or 'battery_exchange' energy supply, not {kind!r}")
+            raise ValueError(f"a battery_electric fleet needs 'conductive', 'battery_exchange' or 'mobile_exchange' "
+                             f"energy supply, not {kind!r}")
+        if kind == "mobile_exchange":
+            self._mobile_exchange_fits()
         if pt == "diesel" and kind != "pump":
             raise ValueError(f"a diesel fleet needs energy_supply kind 'pump', not {kind!r}")
         if pt == "series_hybrid" and kind != "pump_and_charger":
@@ -454,6 +482,19 @@ class SystemSpec(Spec):
         if isinstance(self.charging, QueueAwareChargingSpec):
             self._queue_aware_fits()
         return self
+
+    def _mobile_exchange_fits(self) -> None:
+        """``energy_supply.kind: mobile_exchange`` swaps the batteries of autonomous battery-electric tractors under
+        the study's charging rules."""
+        if self.vehicles.powertrain != "battery_electric":
+            raise ValueError(f"energy_supply kind 'mobile_exchange' swaps traction batteries: it needs a "
+                             f"battery_electric fleet, not {self.vehicles.powertrain!r}")
+        if self.schedule.kind != "autonomous":
+            raise ValueError("energy_supply kind 'mobile_exchange' serves autonomous tractors (schedule kind "
+                             f"'autonomous'), not {self.schedule.kind!r}")
+        if self.charging.kind not in ("profile", "proportional", "full_window"):
+            raise ValueError(f"energy_supply kind 'mobile_exchange' works with charging.kind 'profile', "
+                             f"'proportional' or 'full_window', not {self.charging.kind!r}")
 
     def _queue_aware_fits(self) -> None:
         """``charging.kind: queue_aware`` foresees a battery-electric fleet's queue at deterministic chargers."""

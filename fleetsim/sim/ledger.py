@@ -37,7 +37,12 @@ class VehicleAccount:
 class Ledger:
     """State records and energy accounts of one scenario-year."""
 
-    def __init__(self, n_vehicles: int) -> None:
+    def __init__(self, n_vehicles: int, n_service: int = 0) -> None:
+        # the fleet's vehicles, then a supply's service vehicles (mobile exchange): rows n_vehicles … of every
+        # table, numbered −1, −2, … in the output (:meth:`vehicle_numbers`); the run's means are over the fleet
+        self.n_tractors = n_vehicles
+        self.n_service = n_service
+        n_vehicles += n_service
         self.n_vehicles = n_vehicles
         # each vehicle's records (state index, start_h) in booking order: the state table needs no sort by vehicle
         self.records: list[list[tuple[int, float]]] = [[] for _ in range(n_vehicles)]
@@ -162,9 +167,15 @@ class Ledger:
         self._hours = (self._table, out)
         return out.copy()
 
+    def vehicle_numbers(self) -> np.ndarray:
+        """The output number of each ledger row: the fleet's 0 … N_V − 1, then its service vehicles −1, −2, …"""
+        return np.r_[np.arange(self.n_tractors), -1 - np.arange(self.n_service)]
+
     def state_columns(self) -> dict[str, np.ndarray]:
         """The ``states`` table of the run: one array per :class:`~fleetsim.records.StateRecord` field."""
         veh, st, start, end = self.state_table()
+        if self.n_service:
+            veh = self.vehicle_numbers()[veh]
         columns = {"vehicle": veh, "state": np.array(STATES, dtype=object)[st], "start_h": start, "end_h": end}
         StateRecord.check_columns(columns)
         return columns
@@ -173,8 +184,9 @@ class Ledger:
         """One :class:`~fleetsim.records.VehicleRecord` per vehicle: its state hours and its account's totals."""
         hours = self.state_hours()
         out = []
+        numbers = self.vehicle_numbers().tolist()
         for v, a in enumerate(self.accounts):
-            row: dict[str, object] = {"vehicle": v}
+            row: dict[str, object] = {"vehicle": numbers[v]}
             for i, s in enumerate(STATES):
                 row[f"{s}_h"] = float(hours[v, i])
             row.update(

@@ -32,7 +32,7 @@ from fleetsim.physics.energy import field_run_time_h
 from fleetsim.sim.charging import make_charging_policy, store_vehicle
 from fleetsim.sim.dispatch import Period, make_dispatch
 from fleetsim.sim.ledger import STATES, Ledger
-from fleetsim.sim.supplies import SupplyContext, make_supply
+from fleetsim.sim.supplies import SupplyContext, make_supply, supply_vehicles
 from fleetsim.sim.tasks import FieldTask, TaskDef
 from fleetsim.sim.tractor import MIN_RUN_H, Schedule, Tractor
 from fleetsim.weather.dataset import WeatherSeason
@@ -259,7 +259,7 @@ def run_scenario_year(
     soil = soil if soil is not None else season_soil(farm, season)
     vehicle = system.vehicles
     n = vehicle.count
-    ledger = Ledger(n)
+    ledger = Ledger(n, supply_vehicles(system.energy_supply))
     env = FleetEnv(ledger)
     electric = vehicle.powertrain == "battery_electric"
     parts = static_parts(farm, system, model, draft_factors)
@@ -275,6 +275,9 @@ def run_scenario_year(
     supply = make_supply(system.energy_supply, SupplyContext(env, ledger, powertrain, n, charging=charging,
                                                              grid_multiplier=grid_multiplier_of(vehicle, battery_run),
                                                              bes_pool=model.bes_pool))
+    if carry and not getattr(supply, "supports_carry_over", True):
+        raise ValueError(f"energy supply {system.energy_supply.kind!r} cannot run the carry-over field runs of "
+                         "field_runs: fixed_carry_over (batch.checks refuses the combination before a batch runs)")
     schedule = Schedule(system.schedule.hours_per_day if isinstance(system.schedule, MannedSchedule) else None,
                         counter_h=COUNTER_CYCLE_H if model.working_day == "counter_25h" else None)
     ageing = None
@@ -400,7 +403,7 @@ def run_record(farm: FarmSpec, soil: SeasonSoil, ledger: Ledger, tasks: list[Fie
     or one it declares and this leaves out, raises :class:`~fleetsim.records.RecordFieldError`.
 
     ``unfinished_ha``: each task's area left at ``stop_h`` [ha] (``FieldTask.remaining_at_end``, in task order)."""
-    hours = ledger.state_hours()
+    hours = ledger.state_hours()[:ledger.n_tractors]  # the fleet's (a mobile supply's service vehicles follow)
     days = hours / 24.0
     by_name = {p.name: p for p in periods}
     spring = periods[0] if periods else None

@@ -29,6 +29,7 @@ from fleetsim.powertrain.base import Powertrain, Store
 from fleetsim.sim.carry_over import CarryOverRuns
 from fleetsim.sim.charging import PROPORTIONAL, ChargingPolicy
 from fleetsim.sim.dispatch import Dispatch
+from fleetsim.sim.field_service import FieldServiceRuns
 from fleetsim.sim.ledger import IDLE, REST, WEATHER, Ledger
 from fleetsim.sim.supplies.base import Supply
 
@@ -75,7 +76,7 @@ class Schedule:
         return (k + 1) * cycle
 
 
-class Tractor(CarryOverRuns):
+class Tractor(CarryOverRuns, FieldServiceRuns):
     """One vehicle: its store, its process and its share of the ledger."""
 
     def __init__(
@@ -112,6 +113,11 @@ class Tractor(CarryOverRuns):
         self.store: Store = powertrain.full_store()
         self._full = self.store
         self.battery = None  # set by a battery-exchange supply (Supply.attach)
+        # a supply that serves the tractor in the field (mobile exchange): the field it stands on after a run
+        # (None: at the farm) and its announcement to the supply (field_service.py)
+        self._field_service = bool(getattr(supply, "serves_in_field", False))
+        self.at_field: int | None = None
+        self.field_request = None
         self._run: tuple | None = None  # (task, start_h, rate, run_h) while working or driving home
         self.window_day = -1
         self.window_end_h = -math.inf
@@ -168,6 +174,9 @@ class Tractor(CarryOverRuns):
         trips = self.trips
         while True:
             task = next_task(vid, env._now)
+            if self.at_field is not None and not self._stays_at_field(task):
+                yield from self._drive_home()  # (in-field service: it cannot go on where it stands)
+                continue
             wait = self._wait_before_run(task)
             if wait is not None:
                 if wait is _FINISHED:
@@ -190,6 +199,11 @@ class Tractor(CarryOverRuns):
                 continue
             if self.carry_over:  # the authors' field server: a fixed run that goes on with the next task
                 yield from self._carry_run(task, trip, cap_h)
+            elif self._field_service:  # the supply comes to the field: the run ends there (field_service.py)
+                yield from self._service_run(task, trip, cap_h)
+                if self.at_field is not None:
+                    yield from self._replenish()
+                    continue
             else:
                 yield from self._field_run(task, trip, cap_h)
             if self.charging.when_to_leave(self, env._now):

@@ -30,7 +30,7 @@ def scenarios(draw):
     fields = tuple((i + 1, draw(st.floats(0.2, 8.0)), draw(st.floats(0.3, 4.0))) for i in range(n_fields))
     n_slots = draw(st.integers(1, 3))
     slots = tuple(("spring", draw(st.sampled_from(OPS))) for _ in range(n_slots))
-    kind = draw(st.sampled_from(("conductive", "battery_exchange", "pump")))
+    kind = draw(st.sampled_from(("conductive", "battery_exchange", "pump", "mobile_exchange")))
     count = draw(st.integers(1, 3))
     if kind == "pump":
         sysd = {"name": "S", "vehicles": {"count": count, "powertrain": "diesel"}, "energy_supply": {"kind": "pump"}}
@@ -39,9 +39,13 @@ def scenarios(draw):
         if kind == "battery_exchange":
             supply["spare_batteries"] = draw(st.integers(0, 3))
             supply["swap_stations"] = draw(st.sampled_from(("unlimited", 1)))
+        if kind == "mobile_exchange":  # (issue 12: service vehicles swap the batteries in the field)
+            supply.update(spare_batteries=draw(st.integers(1, 3)), service_vehicles=draw(st.integers(1, 2)),
+                          batteries_carried=draw(st.integers(1, 3)), service_speed_kmh=draw(st.sampled_from((20, 60))),
+                          service_powertrain=draw(st.sampled_from(("electric", "diesel"))))
         sysd = {"name": "S", "vehicles": {"count": count, "battery": {"rated_kwh": draw(st.sampled_from((25, 50, 100)))}},
                 "energy_supply": supply}
-    if draw(st.booleans()):
+    if kind != "mobile_exchange" and draw(st.booleans()):  # (the mobile supply serves autonomous fleets)
         sysd["schedule"] = {"kind": "manned", "hours_per_day": draw(st.sampled_from((6, 10, 16)))}
     # weather: blocks of 6 h workable or not
     blocks = draw(st.lists(st.booleans(), min_size=N_HOURS // 6, max_size=N_HOURS // 6))
@@ -56,12 +60,15 @@ def scenarios(draw):
         else:
             choices = get_args(f.annotation) or (False, True)
             model[name] = draw(st.sampled_from(choices))
+    if kind == "mobile_exchange":  # (the authors' carry-over runs cannot stop where a battery ends)
+        model["field_runs"] = "until_complete"
     # the opportunistic charging policy (issue 12): runs go on with what the store has, waits top it up; the
     # queue-aware one (battery-electric, deterministic supplies, runs that end at their task's completion) plans
     # each run against the foreseen queue, into its reserve or leaving early
     queue_aware_fits = (kind == "conductive" or (kind == "battery_exchange" and supply["swap_stations"] == "unlimited")
                         ) and model["field_runs"] == "until_complete"
-    policy = draw(st.sampled_from(("study", "opportunistic", "queue_aware") if queue_aware_fits
+    policy = draw(st.sampled_from(("study",) if kind == "mobile_exchange" else ("study", "opportunistic",
+                                                                              "queue_aware") if queue_aware_fits
                                   else ("study", "opportunistic")))
     if policy == "opportunistic":
         sysd["charging"] = {"kind": "opportunistic", "threshold_soc": draw(st.sampled_from((0.1, 0.5, 0.9, 1.0)))}
@@ -96,7 +103,7 @@ def test_random_scenarios_keep_their_invariants(case):
         assert run["unfinished_ha"] == 0.0
     # states never overlap per vehicle: intervals are contiguous
     s = res.states
-    for v in range(len(res.vehicles)):
+    for v in np.unique(s["vehicle"]):  # (a mobile supply's service vehicles are −1, −2, …)
         sel = s["vehicle"] == v
         assert np.allclose(s["end_h"][sel][:-1], s["start_h"][sel][1:])
     if sysd.get("schedule", {}).get("kind") == "manned" and model.working_day == "calendar":

@@ -33,7 +33,7 @@ def _literal_values(annotation) -> set[str]:
 def test_every_kind_the_schema_accepts_has_a_registered_class():
     supply_kinds = {_literal_values(member.model_fields["kind"].annotation).pop()
                     for member in typing.get_args(typing.get_args(EnergySupplySpec)[0])}
-    assert supply_kinds == {"conductive", "battery_exchange", "pump", "pump_and_charger"}
+    assert supply_kinds == {"conductive", "battery_exchange", "pump", "pump_and_charger", "mobile_exchange"}
     assert supply_kinds <= set(SUPPLIES)
     assert _literal_values(SystemSpec.model_fields["dispatch"].annotation) <= set(DISPATCH_POLICIES)
     assert _literal_values(ChargingSpec.model_fields["kind"].annotation) - {"profile"} <= set(CHARGING_POLICIES)

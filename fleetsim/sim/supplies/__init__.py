@@ -6,6 +6,7 @@
 | ``battery_exchange`` | :class:`BatteryExchange` | ``exchange.py`` |
 | ``pump`` | :class:`DieselPump` | ``pump.py`` |
 | ``pump_and_charger`` | :class:`PumpAndCharger` | ``pump_and_charger.py`` |
+| ``mobile_exchange`` | :class:`MobileExchange` | ``mobile.py`` |
 
 Each registers itself with ``@register_supply("kind")`` (:mod:`fleetsim.sim.supplies.registry`); importing this
 package registers the built-ins.
@@ -17,8 +18,15 @@ from fleetsim.sim.supplies.base import ChargerBank, FifoPool, ScheduledBank, Sup
 from fleetsim.sim.supplies.conductive import ConductiveCharging
 from fleetsim.sim.supplies.exchange import Battery, BatteryExchange
 from fleetsim.sim.supplies.pump import DieselPump
+from fleetsim.sim.supplies.mobile import MobileExchange
 from fleetsim.sim.supplies.pump_and_charger import PumpAndCharger
-from fleetsim.sim.supplies.registry import SUPPLIES, make_supply, register_supply
+from fleetsim.sim.supplies.registry import (
+    SUPPLIES,
+    make_supply,
+    register_supply,
+    supply_supports_carry_over,
+    supply_vehicles,
+)
 
 __all__ = [
     "SUPPLIES",
@@ -28,6 +36,7 @@ __all__ = [
     "ConductiveCharging",
     "DieselPump",
     "FifoPool",
+    "MobileExchange",
     "PumpAndCharger",
     "ScheduledBank",
     "Supply",
@@ -35,4 +44,6 @@ __all__ = [
     "SupplyContext",
     "make_supply",
     "register_supply",
+    "supply_supports_carry_over",
+    "supply_vehicles",
 ]

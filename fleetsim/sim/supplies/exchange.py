@@ -48,15 +48,21 @@ class BatteryExchange(SupplyBase):
 
     def __init__(self, spec: BatteryExchangeSpec, ctx: SupplyContext) -> None:
         super().__init__(spec, ctx)
+        self._station(ctx, spec.station_batteries(ctx.n_vehicles, ctx.bes_pool), spec.swap_stations)
+
+    def _station(self, ctx: SupplyContext, n_station: int, swap_stations: str | int) -> None:
+        """The station of ``n_station`` full batteries, ``swap_stations`` and the spec's chargers (the spec has
+        ``chargers``, ``charger_power_kw``, ``charger_efficiency`` and ``swap_time_min``)."""
+        spec = self.spec
         n_vehicles = ctx.n_vehicles
         self.chargers = ScheduledBank(spec.chargers)
-        self.n_station = spec.station_batteries(n_vehicles, ctx.bes_pool)
+        self.n_station = n_station
         self.n_total = n_vehicles + self.n_station
         self.store_full = FifoPool(ctx.env, (Battery(n_vehicles + i, self.full) for i in range(self.n_station)))
         self.charging_batteries: dict[int, Battery] = {}  # depleted batteries on or queued for a charger
         self.swapping: dict[int, Battery] = {}  # full batteries being fitted to a vehicle
-        self.scheduled = spec.swap_stations == "unlimited"
-        self.stations = None if self.scheduled else FifoPool(ctx.env, range(int(spec.swap_stations)))
+        self.scheduled = swap_stations == "unlimited"
+        self.stations = None if self.scheduled else FifoPool(ctx.env, range(int(swap_stations)))
         # the scheduled station: batteries on or queued for a charger and not yet promised, by (charge end [h],
         # booking order, battery); the waits still ahead [h]
         self._future: list[tuple[float, int, Battery]] = []

@@ -33,3 +33,16 @@ def make_supply(spec: Any, ctx: SupplyContext) -> Supply:
         If no class is registered for the kind (the message lists the known kinds).
     """
     return SUPPLIES.lookup(getattr(spec, "kind", None)).from_spec(spec, ctx)  # type: ignore[arg-type]
+
+
+def supply_vehicles(spec: Any) -> int:
+    """Vehicles a supply adds to the run's ledger after the fleet's (a mobile exchange's service vehicles): its
+    class's ``extra_vehicles(spec)``, else 0."""
+    extra = getattr(SUPPLIES.lookup(getattr(spec, "kind", None)), "extra_vehicles", None)
+    return int(extra(spec)) if extra is not None else 0
+
+
+def supply_supports_carry_over(spec: Any) -> bool:
+    """Whether the supply of ``spec`` works with the authors' carry-over field runs (``field_runs:
+    fixed_carry_over``): its class attribute ``supports_carry_over`` (default True)."""
+    return bool(getattr(SUPPLIES.lookup(getattr(spec, "kind", None)), "supports_carry_over", True))
