@@ -15,10 +15,24 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import Discriminator, Field, Tag, field_validator, model_validator
+from pydantic import (
+    Discriminator,
+    Field,
+    Tag,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
 
 from fleetsim.config.load import read_yaml, validate
-from fleetsim.config.model import PROFILES, ModelOptions, ModelOverrides, ProfileName, apply_model, resolve_model
+from fleetsim.config.model import (
+    PROFILES,
+    ModelOptions,
+    ModelOverrides,
+    ProfileName,
+    apply_model,
+    resolve_model,
+)
 from fleetsim.config.schema import FarmSpec, Spec, SystemSpec
 from fleetsim.config.sizing import SizingExperimentSpec
 from fleetsim.exceptions import ConfigError
@@ -67,6 +81,9 @@ class ExperimentSpec(Spec):
     model_options: ModelOverrides = ModelOverrides()
     systems: tuple[SystemSpec, ...] = Field(min_length=1)
     sweep: SweepSpec | None = None
+    #: cross-system pairs for the report (``policies.csv``, path ``system``): variant system → reference system,
+    #: both systems of this experiment, compared at their base points season by season
+    compare: dict[str, str] = Field(default_factory=dict)
 
     @field_validator("seasons", mode="before")
     @classmethod
@@ -74,6 +91,23 @@ class ExperimentSpec(Spec):
         if isinstance(v, bool) or (isinstance(v, int) and v < 1):
             raise ValueError("a number of seasons is at least 1; or 'all', a range 'A-B' or a list of seasons "
                              "(observed datasets label their seasons by year, synthetic ones 1…N)")
+        return v
+
+    @field_validator("compare")
+    @classmethod
+    def _compare(cls, v: dict[str, str], info: ValidationInfo) -> dict[str, str]:
+        # A field validator (not in _names) so that the error names the field 'compare' and its mapping.
+        systems = info.data.get("systems")
+        if systems is None:  # the systems did not validate: their own error is the one to read
+            return v
+        names = [s.name for s in systems]
+        for variant, reference in v.items():
+            for name in (variant, reference):
+                if name not in names:
+                    raise ValueError(f"compare names system {name!r}, not one of {names}")
+            if variant == reference:
+                raise ValueError(f"compare pairs system {variant!r} with itself: a variant is compared with another "
+                                 f"system, one of {names}")
         return v
 
     @model_validator(mode="after")

@@ -2,7 +2,8 @@
 
 The figures live by family — :mod:`~fleetsim.report.fig_seasons` (T_D distribution, spring by date, time split),
 :mod:`~fleetsim.report.fig_sweeps` (sweeps, factorial panels and gains), :mod:`~fleetsim.report.fig_energy`,
-:mod:`~fleetsim.report.ablation` — with their shared look in :mod:`~fleetsim.report.style`; this module writes them.
+:mod:`~fleetsim.report.ablation`, :mod:`~fleetsim.report.fig_policies` (policy variants) — with their shared look
+in :mod:`~fleetsim.report.style`; this module writes them.
 
 Each ``fig_*`` function takes :class:`~fleetsim.report.results.Results` and returns a matplotlib
 :class:`~matplotlib.figure.Figure`, or ``None`` when the results have nothing to show for it (e.g. no sweep).
@@ -20,16 +21,26 @@ from pathlib import Path
 from matplotlib.figure import Figure
 
 from fleetsim.report.ablation import fig_ablation, is_ablation, write_ablation_tables
-from fleetsim.report.policies import write_policy_table
 from fleetsim.report.fig_energy import energy_factors, energy_table, fig_energy
-from fleetsim.report.fig_seasons import fig_distribution, fig_spring_by_date, fig_time_split
-from fleetsim.report.fig_sweeps import fig_factorial_gains, fig_factorial_panels, fig_sweep
+from fleetsim.report.fig_policies import fig_policy_t_spring, fig_policy_time_split
+from fleetsim.report.fig_seasons import (
+    fig_distribution,
+    fig_spring_by_date,
+    fig_time_split,
+)
+from fleetsim.report.fig_sweeps import (
+    fig_factorial_gains,
+    fig_factorial_panels,
+    fig_sweep,
+)
+from fleetsim.report.policies import write_policy_table
 from fleetsim.report.results import NotFleetResults, ReportError, Results, load_results
 from fleetsim.report.style import DPI, file_stem, path_label, value_label
 
 __all__ = [
     "draw_figures", "energy_factors", "energy_table", "fig_ablation", "fig_distribution", "fig_energy",
-    "fig_factorial_gains", "fig_factorial_panels", "fig_spring_by_date", "fig_sweep", "fig_time_split",
+    "fig_factorial_gains", "fig_factorial_panels", "fig_policy_t_spring", "fig_policy_time_split",
+    "fig_spring_by_date", "fig_sweep", "fig_time_split",
     "make_report", "path_label", "save_figure", "value_label",
 ]
 
@@ -67,7 +78,8 @@ def make_report(out_dir: Path, *, formats: Sequence[str] = ("png",),
     """Draw every figure of a fleet results folder into ``<out_dir>/figures/`` and return the written paths.
 
     Figures (SPEC §13): ``t_d_distribution``, ``time_split``, ``energy``, one ``sweep_<path>`` per swept config
-    path, and for factorial sweeps ``factorial_panels`` (≥ 2 swept paths) and ``factorial_gains``.
+    path, and for factorial sweeps ``factorial_panels`` (≥ 2 swept paths) and ``factorial_gains``; with rows in
+    ``policies.csv`` (policy variants or ``compare`` pairs) ``policy_t_spring`` and ``policy_time_split``.
 
     Parameters
     ----------
@@ -122,7 +134,8 @@ def draw_figures(res: Results) -> Iterator[tuple[str, Figure]]:
     else:
         for path in res.swept:
             jobs.append((f"sweep_{file_stem(path)}", lambda r, p=path: fig_sweep(r, p)))
-    jobs += [("factorial_panels", fig_factorial_panels), ("factorial_gains", fig_factorial_gains)]
+    jobs += [("policy_t_spring", fig_policy_t_spring), ("policy_time_split", fig_policy_time_split),
+             ("factorial_panels", fig_factorial_panels), ("factorial_gains", fig_factorial_gains)]
     for stem, draw in jobs:
         fig = draw(res)
         if fig is None:

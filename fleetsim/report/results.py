@@ -57,6 +57,10 @@ class Results:
     base : per system, the known swept values of its base point (a subset of ``applying``; a path missing here
         in a one-at-a-time sweep has its base case stored as null).
     base_source : how the base point was found, for the figure notes.
+    compare : the experiment's cross-system pairs, variant system → reference system (the manifest's ``compare``;
+        empty when it has none).
+    supplies : per system as written, its energy supply's ``kind``, ``chargers`` N_C and ``vehicles`` N_V (the
+        manifest's ``supplies``; empty for an older manifest).
     """
 
     out_dir: Path
@@ -69,6 +73,8 @@ class Results:
     applying: dict[str, tuple[str, ...]] = field(default_factory=dict)
     base: dict[str, dict[str, Any]] = field(default_factory=dict)
     base_source: str = ""
+    compare: dict[str, str] = field(default_factory=dict)
+    supplies: dict[str, dict[str, Any]] = field(default_factory=dict)
 
     @classmethod
     def open(cls, out_dir: str | Path) -> Results:
@@ -356,6 +362,22 @@ def _config_value(manifest: dict[str, Any], system: str, path: str) -> Any:
     return cur if isinstance(cur, int | float | str | bool) else None
 
 
+def _manifest_compare(manifest: dict[str, Any]) -> dict[str, str]:
+    """The manifest's ``compare`` pairs (variant → reference system), names as text; empty when absent."""
+    pairs = manifest.get("compare")
+    if not isinstance(pairs, dict):
+        return {}
+    return {str(v): str(r) for v, r in pairs.items() if isinstance(r, str)}
+
+
+def _manifest_supplies(manifest: dict[str, Any]) -> dict[str, dict[str, Any]]:
+    """The manifest's ``supplies`` (per system: ``kind``, ``chargers``, ``vehicles``); empty when absent."""
+    supplies = manifest.get("supplies")
+    if not isinstance(supplies, dict):
+        return {}
+    return {str(s): dict(v) for s, v in supplies.items() if isinstance(v, dict)}
+
+
 def load_results(out_dir: Path) -> Results:
     """Read a fleet results folder.
 
@@ -394,4 +416,5 @@ def load_results(out_dir: Path) -> Results:
     mode: SweepMode = (_manifest_mode(manifest) or _infer_mode(runs, swept, systems)) if swept else "none"
     applying = {s: tuple(p for p in swept if runs.loc[runs["system"] == s, p].notna().any()) for s in systems}
     base, source = _base_points(runs, swept, systems, mode, manifest)
-    return Results(out_dir, runs, manifest, experiment, systems, swept, mode, applying, base, source)
+    return Results(out_dir, runs, manifest, experiment, systems, swept, mode, applying, base, source,
+                   _manifest_compare(manifest), _manifest_supplies(manifest))

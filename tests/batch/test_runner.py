@@ -228,3 +228,18 @@ def test_bad_season_selection_names_the_field(experiment: Path, tmp_path: Path) 
         plan_batch(experiment, out=tmp_path / "out")
     assert err.value.field == "seasons" and "2009" in str(err.value)
     assert not (tmp_path / "out").exists()
+
+
+def test_manifest_records_the_supplies_and_compare_only_when_given(tiny_weather: Path, tmp_path: Path) -> None:
+    plain = write_experiment(tmp_path / "plain", tiny_weather, "seasons: 2001\n")
+    paired = write_experiment(tmp_path / "paired", tiny_weather, "seasons: 2001\ncompare: {BES: CC}\n")
+    a = run_experiment(plain, out=tmp_path / "a", executor="serial").manifest
+    b = run_experiment(paired, out=tmp_path / "b", executor="serial").manifest
+    supplies = {"CC": {"kind": "conductive", "chargers": 1, "vehicles": 1},
+                "BES": {"kind": "battery_exchange", "chargers": 1, "vehicles": 1},
+                "Diesel": {"kind": "pump", "vehicles": 1}}
+    assert a["supplies"] == supplies and b["supplies"] == supplies
+    assert "compare" not in a and b["compare"] == {"BES": "CC"}
+    # the pairs are the report's: they do not decide the results, so not the config hash either
+    assert a["config_hash"] == b["config_hash"]
+    assert json.loads((tmp_path / "b" / "manifest.json").read_text())["compare"] == {"BES": "CC"}

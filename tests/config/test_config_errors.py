@@ -187,3 +187,24 @@ def test_errors_of_each_kind_name_their_field(tmp_path, capsys, text, field, val
     err = capsys.readouterr().err
     assert f"field '{field}'" in err and (value is None or f"= {value}" in err), err
     assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    ("compare", "bad"),
+    [({"BES": "CC-2"}, "'CC-2'"), ({"BES*": "CC"}, "'BES*'"), ({"CC": "CC"}, "'CC'")],
+)
+def test_compare_names_two_distinct_systems_of_the_experiment(tmp_path, capsys, compare, bad):
+    err = run_bad(tmp_path, capsys, lambda e: e.update(compare=compare))
+    assert "field 'compare'" in err and f"system {bad}" in err, err
+    assert "['CC', 'BES', 'Diesel-24', 'Diesel-10']" in err, err
+    [(variant, reference)] = compare.items()
+    assert ("with itself" in err) == (variant == reference)
+
+
+def test_compare_of_two_systems_is_kept_in_the_spec():
+    from fleetsim.config.experiment import ExperimentSpec
+    from fleetsim.config.load import validate
+
+    spec = validate(ExperimentSpec, {**BASE, "compare": {"BES": "CC", "Diesel-10": "Diesel-24"}}, "x.yaml")
+    assert spec.compare == {"BES": "CC", "Diesel-10": "Diesel-24"}
+    assert validate(ExperimentSpec, BASE, "x.yaml").compare == {}

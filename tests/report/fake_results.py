@@ -206,5 +206,73 @@ def write_fake_results(
     return runs
 
 
+#: The tiny policy folder (:func:`write_policy_results`): per system its supply as the manifest's ``supplies``, and
+#: per season its runs under the study's policy: T_D and the days in state charge (U = charge N_V / (N_C T_D): 0.4
+#: for CC, 0.2 for CC2, NaN for BES), and whether it completed.
+POLICY_SUPPLIES: dict[str, dict[str, Any]] = {
+    "CC": {"kind": "conductive", "chargers": 1, "vehicles": 2},
+    "CC2": {"kind": "conductive", "chargers": 2, "vehicles": 2},
+    "BES": {"kind": "battery_exchange", "chargers": 1, "vehicles": 2},
+}
+POLICY_BASE: dict[str, dict[str, list[Any]]] = {
+    "CC": {"t_d_days": [100.0, 110.0, 120.0], "charge_days": [20.0, 22.0, 24.0], "complete": [True, True, True]},
+    "CC2": {"t_d_days": [90.0, 105.0, 111.0], "charge_days": [18.0, 21.0, 22.2], "complete": [True, False, True]},
+    "BES": {"t_d_days": [95.0, 100.0, 118.0], "charge_days": [2.0, 2.0, 2.0], "complete": [True, True, True]},
+}
+#: What each policy variant adds to the study's T_D [d]; the one-at-a-time runs of charging.kind: profile (the
+#: base case again) are 0.5 d longer, so that a test can tell which of the two base runs a pairing took.
+POLICY_SHIFT: dict[tuple[str, str], float] = {
+    ("dispatch", "slot_then_field"): 0.0, ("dispatch", "split_fields"): -3.0,
+    ("charging.kind", "profile"): 0.5, ("charging.kind", "opportunistic"): -1.0,
+}
+
+
+def write_policy_results(out_dir: Path, compare: dict[str, str] | None = None, *,
+                         service_vehicle: bool = True) -> None:
+    """A tiny, hand-computable results folder of a one-at-a-time policy sweep (``dispatch``, ``charging.kind``)
+    over CC, CC2 and BES on three seasons: ``runs.parquet``, ``vehicles.parquet`` and ``manifest.json``.
+
+    T_D, the charge days and the completion of the study's policy are :data:`POLICY_BASE`, shifted per variant by
+    :data:`POLICY_SHIFT`; T_spring is T_D / 4, transport 5 d, the charge queue 1 d, the grid energy 10 × T_D kWh.
+    Two tractors per run spend (field work, transport, charge, charge queue, weather, rest, idle) = (30, 5, charge,
+    1, 10, 0, 50) d; with ``service_vehicle`` each BES run has a service vehicle (vehicle −1) of (0, 40, 0, 0, 0,
+    0, 10) d.
+    """
+    swept = ["dispatch", "charging.kind"]
+    runs, vehicles = [], []
+    for system, base in POLICY_BASE.items():
+        for (path, value), shift in POLICY_SHIFT.items():
+            for i in range(3):
+                keys = {"system": system, "dispatch": None, "charging.kind": None, "season": str(i + 1),
+                        "replicate": 0}
+                keys[path] = value
+                t_d = base["t_d_days"][i] + shift
+                charge = base["charge_days"][i]
+                runs.append({**keys, "status": "ok", "error": None, "complete": base["complete"][i],
+                             "t_d_days": t_d, "t_spring_days": t_d / 4.0, "first_workable_h": 300.0,
+                             "grid_energy_kwh": 10.0 * t_d, "diesel_l": 0.0, "wheel_energy_kwh": 5.0 * t_d,
+                             "field_work_days": 30.0, "transport_days": 5.0, "charge_days": charge,
+                             "charge_queue_days": 1.0, "weather_days": 10.0, "rest_days": 0.0, "idle_days": 50.0})
+                days = {"field_work": 30.0, "transport": 5.0, "charge": charge, "charge_queue": 1.0, "weather": 10.0,
+                        "rest": 0.0, "idle": 50.0}
+                for v in range(2):
+                    vehicles.append({**keys, "vehicle": v, **{f"{s}_h": 24.0 * d for s, d in days.items()}})
+                if service_vehicle and system == "BES":
+                    service = {"field_work": 0.0, "transport": 40.0, "charge": 0.0, "charge_queue": 0.0,
+                               "weather": 0.0, "rest": 0.0, "idle": 10.0}
+                    vehicles.append({**keys, "vehicle": -1, **{f"{s}_h": 24.0 * d for s, d in service.items()}})
+    out_dir.mkdir(parents=True, exist_ok=True)
+    pd.DataFrame.from_records(runs).to_parquet(out_dir / "runs.parquet", index=False)
+    pd.DataFrame.from_records(vehicles).to_parquet(out_dir / "vehicles.parquet", index=False)
+    manifest: dict[str, Any] = {
+        "experiment": {"name": "fake_policies"}, "systems": list(POLICY_BASE), "swept": swept, "swept_paths": swept,
+        "sweep_mode": "one_at_a_time", "supplies": POLICY_SUPPLIES,
+        "base": {s: {"dispatch": "slot_then_field", "charging.kind": "profile"} for s in POLICY_BASE},
+    }
+    if compare:
+        manifest["compare"] = compare
+    (out_dir / "manifest.json").write_text(json.dumps(manifest, indent=2))
+
+
 if __name__ == "__main__":  # pragma: no cover
     write_fake_results(Path(sys.argv[1]), sys.argv[2] if len(sys.argv) > 2 else "factorial")

@@ -99,10 +99,11 @@ class BatchOutcome:
 
 
 def config_hash(exp: Experiment, weather: WeatherSelection) -> str:
-    """SHA-256 of everything that decides the results: the experiment (less its name, description, output folder
-    and season selection text), the resolved farm, the selected seasons' data and indices, and fleetsim's version."""
+    """SHA-256 of everything that decides the results: the experiment (less its name, description, output folder,
+    season selection text and the report's ``compare`` pairs), the resolved farm, the selected seasons' data and
+    indices, and fleetsim's version."""
     payload = {
-        "experiment": exp.spec.model_dump(mode="json", exclude={"name", "description", "out", "seasons"}),
+        "experiment": exp.spec.model_dump(mode="json", exclude={"name", "description", "out", "seasons", "compare"}),
         "farm": exp.farm.model_dump(mode="json"),
         "weather": weather.content_hash,
         "seasons": [[i, s.label] for i, s in weather.seasons],
@@ -261,6 +262,9 @@ def _finish(plan: BatchPlan, store: ResultsStore, ex: Executor, started: dt.date
         "seeds": {"scheme": SEED_SCHEME, "replicates": exp.spec.replicates, "draft_spread": exp.spec.draft_spread,
                   "season_index": "position of the season in the weather dataset"},
         "systems": plan.systems,
+        # only when given: the manifest of an experiment without pairs stays as it was
+        **({"compare": dict(exp.spec.compare)} if exp.spec.compare else {}),
+        "supplies": supply_counts(exp),
         "model_profile": exp.spec.model_profile,
         "model_options": exp.model.model_dump(mode="json"),
         "model_overrides": exp.spec.model_options.model_dump(mode="json", exclude_none=True),
@@ -306,6 +310,22 @@ def _row_profiles(plan: BatchPlan, summary: pd.DataFrame) -> list[str]:
     for _, row in summary.iterrows():
         combo = tuple((p, row[p]) for p in model_paths if row[p] is not None and not (isinstance(row[p], float) and np.isnan(row[p])))
         out.append(profile_name(point_model(plan.experiment, combo, plan.experiment.path)))
+    return out
+
+
+def supply_counts(exp: Experiment) -> dict[str, dict[str, Any]]:
+    """Per system as written: its energy supply's ``kind``, its ``chargers`` N_C (supplies that have chargers) and
+    its ``vehicles`` N_V — for the report's charger utilisation (fleetsim.report.policies), which takes a swept
+    ``vehicles.count`` or ``energy_supply.chargers`` from the run's row instead."""
+    out: dict[str, dict[str, Any]] = {}
+    for system in exp.spec.systems:
+        supply = system.energy_supply
+        entry: dict[str, Any] = {"kind": supply.kind}
+        chargers = getattr(supply, "chargers", None)
+        if chargers is not None:
+            entry["chargers"] = chargers
+        entry["vehicles"] = system.vehicles.count
+        out[system.name] = entry
     return out
 
 
