@@ -195,7 +195,7 @@ class VehicleRecord(Record):
 
     table: ClassVar[str] = "vehicles"
 
-    vehicle: int = _i64("the vehicle's number in its fleet, from 0")
+    vehicle: int = _i64("the vehicle's number in its fleet, from 0; a mobile exchange's service vehicles are −1, −2, …")
     idle_h: float = _f64("h", _state_hours("idle"))
     rest_h: float = _f64("h", _state_hours("rest"))
     weather_h: float = _f64("h", _state_hours("weather"))
@@ -249,7 +249,7 @@ class StateRecord(Record):
 
     table: ClassVar[str] = "states"
 
-    vehicle: int = _i64("the vehicle's number in its fleet, from 0")
+    vehicle: int = _i64("the vehicle's number in its fleet, from 0; a mobile exchange's service vehicles are −1, −2, …")
     state: str = _str("the state entered: " + ", ".join(f"`{s}`" for s in STATES))
     start_h: float = _f64("h", "when the vehicle entered the state, from the season start")
     end_h: float = _f64("h", "when it left it")
