@@ -406,7 +406,7 @@ def peak_rss_mb() -> float:
 
 def run_all(
     *,
-    parts: tuple[str, ...] = ("base", "bytecodes", "table3", "dp", "sizing"),
+    parts: tuple[str, ...] = ("base", "bytecodes", "policies", "table3", "dp", "sizing"),
     full: bool = False,
     n_seasons: int | None = 10,
     weather: Path | None = None,
@@ -429,6 +429,11 @@ def run_all(
     if "bytecodes" in parts:
         report("base case: bytecodes per scenario-year (deterministic) …")
         out.update(bench_bytecodes(weather=weather))
+    if "policies" in parts:
+        from fleetsim.bench.policies import bench_policies
+
+        report("operating policies: cost per scenario-year of every variant of experiments/policies.yaml …")
+        out.update(bench_policies(weather=weather, raw=raw))
     if "dp" in parts:
         report("series-hybrid DP on the 8-h cycle …")
         dp, rate = raw.bracketed(bench_dp)
@@ -451,8 +456,11 @@ def run_all(
 def _unit(key: str) -> str:
     if key.endswith(("_ms_median", "_ms_median_physical")):
         return "ms"
-    if key.startswith(("scenario_year_norm", "season_soil_norm", "scenario_year_bytecodes_norm")):
+    if key.startswith(("scenario_year_norm", "season_soil_norm", "scenario_year_bytecodes_norm",
+                       "policy_scenario_year_norm")):
         return "tmo"
+    if key == "policy_scenario_year_ms_median":
+        return "ms"
     if key.endswith("_s_norm"):
         return "s@1M"
     if key.endswith("_per_s"):

@@ -21,8 +21,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--json", type=Path, metavar="FILE", help="also write the figures to FILE (stable names)")
     p.add_argument("--full", action="store_true", help="run the full Table 3 factorial (30 seasons) instead of a sample")
-    p.add_argument("--only", nargs="+", choices=("base", "bytecodes", "table3", "dp", "sizing"),
-                   help="run only these parts (bytecodes: the deterministic bytecode count per base-case scenario-year)")
+    p.add_argument("--only", nargs="+", choices=("base", "bytecodes", "policies", "table3", "dp", "sizing"),
+                   help="run only these parts (bytecodes: the deterministic bytecode count per base-case scenario-year; "
+                        "policies: the cost per scenario-year of every variant of experiments/policies.yaml)")
     p.add_argument("--seasons", type=int, default=10, help="base-case seasons to time (default 10)")
     p.add_argument("--weather", type=Path, help="weather dataset for the base case (default: the experiment's)")
     p.add_argument("--workers", type=int, help="worker processes (default: all cores)")
@@ -55,7 +56,7 @@ def _run(args: argparse.Namespace) -> int:
         if args.figure is not None:
             say(f"figure: {draw_scaling(fig, args.figure)}")
     else:
-        parts = tuple(args.only) if args.only else ("base", "bytecodes", "table3", "dp", "sizing")
+        parts = tuple(args.only) if args.only else ("base", "bytecodes", "policies", "table3", "dp", "sizing")
         fig = run_all(parts=parts, full=args.full, n_seasons=args.seasons, weather=args.weather, workers=args.workers,
                       progress=not args.quiet, report=say)
         print(format_figures(fig))

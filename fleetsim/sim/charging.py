@@ -15,7 +15,6 @@ The system's ``charging`` spec names the policy by its ``kind`` (:class:`fleetsi
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from typing import Any, Protocol, runtime_checkable
 
@@ -181,29 +180,34 @@ class QueueAwareCharging:
         power_kw = task.op.field_power_kw
         trip_h = trip.time_h
         road_kwh = 2.0 * trip.wheel_energy_kwh
-        powertrain, store = vehicle.powertrain, vehicle.store
-        full_kwh = vehicle._full.battery_kwh
-        operation = task.defn.operation
+        wheel_per_kwh = vehicle.powertrain.linear_draw().divisor  # (battery-electric: the schema refuses others)
+        used_kwh = vehicle._full.battery_kwh - vehicle.store.battery_kwh  # already used before this run
         others = sorted(v for vid, v in self._out.items() if vid != vehicle.id and v[0] > now_h)
-        extra_h = max(0.0, min(self.held_battery_kwh * powertrain.linear_draw().divisor / power_kw, cap_h - run_h))
-        earliest_h = self.earliest * run_h
-        candidates = [run_h]
-        candidates += [run_h + extra_h * k / self.N_LONGER for k in range(1, self.N_LONGER + 1)] if extra_h else []
-        candidates += [run_h - (run_h - earliest_h) * k / self.N_EARLIER for k in range(1, self.N_EARLIER + 1)]
         foresee = vehicle.supply.foresee_starts
-        best_h, best_cost, best_need = run_h, math.inf, 0.0
-        for r in candidates:
-            after, _ = powertrain.draw(store, power_kw * r + road_kwh, operation)
-            need = full_kwh - after.battery_kwh
+
+        def cost_of(r: float) -> tuple[float, float]:
+            """The objective of a run of ``r`` hours and the battery energy it leaves to put back [h, kWh]."""
+            need = used_kwh + (power_kw * r + road_kwh) / wheel_per_kwh
             arrival = now_h + 2.0 * trip_h + r
-            ahead = [o for o in others if o[0] <= arrival]  # (others first at the same instant: they announced first)
-            queue = ahead + [(arrival, need)] + [o for o in others if o[0] > arrival]
-            starts = foresee(now_h, queue)
-            cost = sum(s - a for s, (a, _n) in zip(starts, queue, strict=True))
+            queue = [o for o in others if o[0] <= arrival]  # (others first at the same instant: they announced first)
+            queue.append((arrival, need))
+            queue += [o for o in others if o[0] > arrival]
+            cost = sum(s - a for s, (a, _n) in zip(foresee(now_h, queue), queue, strict=True))
             if r < run_h:
                 cost += (run_h - r) / run_h * 2.0 * trip_h
-            if cost < best_cost - 1e-9:
-                best_h, best_cost, best_need = r, cost, need
+            return cost, need
+
+        best_h = run_h
+        best_cost, best_need = cost_of(run_h)
+        if best_cost > 1e-9:  # somebody would queue: try the other runs (none can beat a cost of 0)
+            extra_h = max(0.0, min(self.held_battery_kwh * wheel_per_kwh / power_kw, cap_h - run_h))
+            earliest_h = self.earliest * run_h
+            candidates = [run_h + extra_h * k / self.N_LONGER for k in range(1, self.N_LONGER + 1)] if extra_h else []
+            candidates += [run_h - (run_h - earliest_h) * k / self.N_EARLIER for k in range(1, self.N_EARLIER + 1)]
+            for r in candidates:
+                cost, need = cost_of(r)
+                if cost < best_cost - 1e-9:
+                    best_h, best_cost, best_need = r, cost, need
         self._out[vehicle.id] = (now_h + 2.0 * trip_h + best_h, best_need)
         return best_h
 

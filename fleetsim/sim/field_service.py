@@ -50,8 +50,7 @@ class FieldServiceRuns:
         run_h = (self._capacity_kwh(task.defn.operation) - trips_kwh) / power_kw
         if run_h <= 0.0:
             self._unreachable(task, trip, self._capacity_kwh(task.defn.operation))
-        if cap_h < run_h:
-            run_h = cap_h
+        run_h = min(run_h, cap_h)
         out_h = 0.0 if here else trip.time_h
         start = now + out_h
         leave = start + run_h

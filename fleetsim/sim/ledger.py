@@ -114,8 +114,7 @@ class Ledger:
     # ------------------------------------------------------------------ queue
     def enter_queue(self) -> None:
         self.queue_length += 1
-        if self.queue_length > self.queue_length_max:
-            self.queue_length_max = self.queue_length
+        self.queue_length_max = max(self.queue_length_max, self.queue_length)
 
     def leave_queue(self) -> None:
         self.queue_length -= 1

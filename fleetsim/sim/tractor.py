@@ -288,8 +288,7 @@ class Tractor(CarryOverRuns, FieldServiceRuns):
         now = env._now
         run_h = (task.run_limit_h if (task.run_limit_h is not None and self.store == self._full)
                  else self._run_limit_h(task, trip))
-        if cap_h < run_h:
-            run_h = cap_h
+        run_h = min(run_h, cap_h)
         if self._plan_run is not None:
             run_h = self._planned_run_h(task, trip, run_h, cap_h, now)
         trip_h = trip.time_h

@@ -63,3 +63,23 @@ def test_bench_without_timed_parts_prints_no_raw_rate(capsys):
     assert main(["bench", "--only", "bytecodes", "--quiet"]) == 0
     printed = capsys.readouterr().out
     assert "scenario_year_bytecodes[CC]" in printed and "raw_simpy_timeouts_per_s " not in printed
+
+
+def test_bench_policies_times_every_variant_against_its_study_policy():
+    from fleetsim.bench.policies import bench_policies
+
+    fig = bench_policies(n_seasons=1)
+    norm, ratio = fig["policy_scenario_year_norm"], fig["policy_cost_ratio"]
+    systems = ("CC", "BES", "CC*", "BES*")
+    variants = ("dispatch=split_fields", "charging.kind=proportional", "charging.kind=opportunistic",
+                "charging.kind=queue_aware")
+    expected = {*systems, *(f"{s} {v}" for s in systems for v in variants), "BES mobile", "BES* mobile", "BES best",
+                "CC* best", "BES* best"}
+    assert set(norm) == expected == set(ratio) == set(fig["policy_scenario_year_events"])
+    for s in systems:
+        assert ratio[s] == 1.0
+        assert ratio[f"{s} charging.kind=queue_aware"] == norm[f"{s} charging.kind=queue_aware"] / norm[s]
+    # a compare system is costed against its reference system (experiments/policies.yaml: BES mobile → BES)
+    assert ratio["BES mobile"] == norm["BES mobile"] / norm["BES"]
+    # the mobile exchange's service vehicle has events of its own
+    assert fig["policy_scenario_year_events"]["BES* mobile"] > fig["policy_scenario_year_events"]["BES*"]

@@ -92,17 +92,17 @@ def test_without_a_queue_it_is_the_study_run(always_workable, dry_season):
 
 def test_battery_exchange_foresees_the_swap_rack(always_workable, dry_season):
     # one spare battery: the second vehicle home waits for the first one's depleted battery to charge
-    sysd = with_(_pair(50, "queue_aware"), **{"energy_supply": {"kind": "battery_exchange", "chargers": 1,
-                                                                 "charger_power_kw": 50, "spare_batteries": 1}})
+    sysd = with_(_pair(50, "queue_aware"), energy_supply={"kind": "battery_exchange", "chargers": 1,
+                                                                 "charger_power_kw": 50, "spare_batteries": 1})
     aware = _run(sysd, always_workable, dry_season)
-    study = _run(with_(sysd, **{"charging": {"kind": "proportional"}}), always_workable, dry_season)
+    study = _run(with_(sysd, charging={"kind": "proportional"}), always_workable, dry_season)
     assert aware.run["complete"] and study.run["complete"]
     assert aware.run["charge_queue_days"] < study.run["charge_queue_days"]
     assert aware.run["swaps"] > 0
 
 
 def test_the_policy_is_validated_by_the_schema():
-    spec = validate(SystemSpec, with_(CC, **{"charging": {"kind": "queue_aware"}}), "fleet.yaml")
+    spec = validate(SystemSpec, with_(CC, charging={"kind": "queue_aware"}), "fleet.yaml")
     assert spec.charging.reserve_soc == 0.1 and spec.charging.earliest_leave_fraction == 0.5
     bad = [
         ({"charging": {"kind": "queue_aware", "reserve_soc": 0.3}}, "reserve_soc (0.3)"),  # above soc_min 0.2

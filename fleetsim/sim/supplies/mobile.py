@@ -122,7 +122,6 @@ class MobileExchange(BatteryExchange):
 
     def close(self, end_h: float) -> None:
         """The season ends: a tractor still waiting in the field books no wait (its replenishment never came)."""
-        return None
 
     # ------------------------------------------------------------------ the service vehicles
     def _drive(self, row: int, distance_km: float):
