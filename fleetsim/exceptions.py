@@ -51,3 +51,12 @@ class InvariantError(FleetsimError):
 
 class PhysicsError(FleetsimError):
     """A physically impossible request, e.g. implement power above the vehicle power with fixed widths."""
+
+
+class SpecFieldError(ValueError):
+    """A spec's cross-field check failed at ``field`` (a dotted path inside the spec that raises it, e.g.
+    ``charging.reserve_soc``): the config error then names that field and its value, not the whole section."""
+
+    def __init__(self, field: str, message: str) -> None:
+        super().__init__(message)
+        self.field = field

@@ -12,7 +12,7 @@ from typing import Any, TypeVar
 
 from pydantic import BaseModel, TypeAdapter, ValidationError
 
-from fleetsim.exceptions import ConfigError
+from fleetsim.exceptions import ConfigError, SpecFieldError
 
 __all__ = ["config_error_from", "field_path", "plain_message", "shown_value", "validate"]
 
@@ -85,6 +85,9 @@ def config_error_from(
     raw_loc = tuple(err.get("loc", ()))
     loc = _user_loc(raw_loc, data, top_kind)
     kind = err["type"]
+    cause = (err.get("ctx") or {}).get("error")
+    if isinstance(cause, SpecFieldError):  # a cross-field check names the field at fault
+        loc = (*loc, *cause.field.split("."))
     if kind == "union_tag_invalid":  # the field at fault is the tag: 'charging.kind', not 'charging'
         discriminator = str((err.get("ctx") or {}).get("discriminator", ""))
         # (a callable discriminator, an experiment's kind, reads the mapping's 'kind')

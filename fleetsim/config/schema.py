@@ -11,6 +11,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
+from fleetsim.exceptions import SpecFieldError
 from fleetsim.physics.constants import SOIL_SUBSTEPS_PER_HOUR
 from fleetsim.refdata.physics_defaults import load_physics_defaults
 from fleetsim.refdata.series_hybrid import default_parameters as default_series_hybrid_parameters
@@ -487,29 +488,29 @@ class SystemSpec(Spec):
         """``energy_supply.kind: mobile_exchange`` swaps the batteries of autonomous battery-electric tractors under
         the study's charging rules."""
         if self.vehicles.powertrain != "battery_electric":
-            raise ValueError(f"energy_supply kind 'mobile_exchange' swaps traction batteries: it needs a "
-                             f"battery_electric fleet, not {self.vehicles.powertrain!r}")
+            raise SpecFieldError("vehicles.powertrain", "energy_supply kind 'mobile_exchange' swaps traction "
+                                 f"batteries: it needs a battery_electric fleet, not {self.vehicles.powertrain!r}")
         if self.schedule.kind != "autonomous":
-            raise ValueError("energy_supply kind 'mobile_exchange' serves autonomous tractors (schedule kind "
-                             f"'autonomous'), not {self.schedule.kind!r}")
+            raise SpecFieldError("schedule.kind", "energy_supply kind 'mobile_exchange' serves autonomous tractors "
+                                 f"(schedule kind 'autonomous'), not {self.schedule.kind!r}")
         if self.charging.kind not in ("profile", "proportional", "full_window"):
-            raise ValueError(f"energy_supply kind 'mobile_exchange' works with charging.kind 'profile', "
-                             f"'proportional' or 'full_window', not {self.charging.kind!r}")
+            raise SpecFieldError("charging.kind", "energy_supply kind 'mobile_exchange' works with charging.kind "
+                                 f"'profile', 'proportional' or 'full_window', not {self.charging.kind!r}")
 
     def _queue_aware_fits(self) -> None:
         """``charging.kind: queue_aware`` foresees a battery-electric fleet's queue at deterministic chargers."""
         supply = self.energy_supply
         battery = self.vehicles.battery
         if self.vehicles.powertrain != "battery_electric" or battery is None:
-            raise ValueError(f"charging.kind 'queue_aware' needs a battery_electric fleet, not "
-                             f"{self.vehicles.powertrain!r}")
+            raise SpecFieldError("charging.kind", "charging.kind 'queue_aware' needs a battery_electric fleet, "
+                                 f"not {self.vehicles.powertrain!r}")
         if supply.kind not in ("conductive", "battery_exchange") or getattr(supply, "swap_stations",
                                                                             "unlimited") != "unlimited":
-            raise ValueError("charging.kind 'queue_aware' foresees the queue at conductive chargers or at an "
+            raise SpecFieldError("charging.kind", "charging.kind 'queue_aware' foresees the queue at conductive chargers or at an "
                              "unlimited battery-exchange station (swap_stations: unlimited), not at "
                              f"energy_supply kind {supply.kind!r}"
                              + (f" with swap_stations {supply.swap_stations}" if supply.kind == "battery_exchange"
                                 else ""))
         if self.charging.reserve_soc > battery.soc_min:
-            raise ValueError(f"charging.reserve_soc ({self.charging.reserve_soc}) must not be above the battery's "
+            raise SpecFieldError("charging.reserve_soc", f"charging.reserve_soc ({self.charging.reserve_soc}) must not be above the battery's "
                              f"soc_min ({battery.soc_min}): the reserve is what a vehicle may use below it")

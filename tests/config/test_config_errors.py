@@ -208,3 +208,18 @@ def test_compare_of_two_systems_is_kept_in_the_spec():
     spec = validate(ExperimentSpec, {**BASE, "compare": {"BES": "CC", "Diesel-10": "Diesel-24"}}, "x.yaml")
     assert spec.compare == {"BES": "CC", "Diesel-10": "Diesel-24"}
     assert validate(ExperimentSpec, BASE, "x.yaml").compare == {}
+
+
+def test_a_cross_field_check_names_the_field_at_fault(tmp_path, capsys):
+    # (issue 12) a policy that does not fit its fleet: the message names the field inside the system, not the system
+    err = run_bad(tmp_path, capsys, lambda e: e["systems"][0].update(charging={"kind": "queue_aware", "reserve_soc": 0.5}))
+    assert "field 'systems[0].charging.reserve_soc' = 0.5" in err and "soc_min (0.2)" in err
+
+
+def test_mobile_exchange_with_a_manned_fleet_is_refused(tmp_path, capsys):
+    def change(e):
+        e["systems"][3]["vehicles"] = {"count": 2, "battery": {"rated_kwh": 50}}
+        e["systems"][3]["energy_supply"] = {"kind": "mobile_exchange"}
+
+    err = run_bad(tmp_path, capsys, change)
+    assert "field 'systems[3].schedule.kind' = 'manned'" in err and "autonomous" in err

@@ -105,8 +105,8 @@ def test_a_diesel_service_vehicle_burns_diesel_not_grid_energy(always_workable, 
 def test_the_supply_is_validated_with_the_fleet_it_serves():
     assert validate(SystemSpec, _mobile(), "fleet.yaml").energy_supply.service_vehicles == 1
     bad = [
-        (with_(CC, energy_supply=MOBILE, schedule={"kind": "manned"}), "autonomous"),
-        (with_(CC, energy_supply=MOBILE, charging={"kind": "opportunistic"}), "charging.kind"),
+        (with_(CC, energy_supply=MOBILE, schedule={"kind": "manned"}), "field 'schedule.kind' = 'manned'"),
+        (with_(CC, energy_supply=MOBILE, charging={"kind": "opportunistic"}), "field 'charging.kind' = 'opportunistic'"),
         ({"name": "D", "vehicles": {"count": 1, "powertrain": "diesel"}, "energy_supply": MOBILE}, "battery_electric"),
         (_mobile(batteries_carried=0), "'energy_supply.batteries_carried' = 0"),
         (_mobile(spare_batteries=0), "spare_batteries"),

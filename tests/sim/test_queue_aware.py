@@ -105,10 +105,10 @@ def test_the_policy_is_validated_by_the_schema():
     spec = validate(SystemSpec, with_(CC, charging={"kind": "queue_aware"}), "fleet.yaml")
     assert spec.charging.reserve_soc == 0.1 and spec.charging.earliest_leave_fraction == 0.5
     bad = [
-        ({"charging": {"kind": "queue_aware", "reserve_soc": 0.3}}, "reserve_soc (0.3)"),  # above soc_min 0.2
+        ({"charging": {"kind": "queue_aware", "reserve_soc": 0.3}}, "field 'charging.reserve_soc' = 0.3"),  # above soc_min 0.2
         ({"charging": {"kind": "queue_aware", "earliest_leave_fraction": 0}}, "charging.earliest_leave_fraction"),
         ({"charging": {"kind": "queue_aware"}, "energy_supply": {"kind": "battery_exchange", "spare_batteries": 1,
-                                                                 "swap_stations": 2}}, "swap_stations 2"),
+                                                                 "swap_stations": 2}}, "field 'charging.kind' = 'queue_aware'"),
     ]
     for changes, needle in bad:
         with pytest.raises(ConfigError) as err:
