@@ -80,3 +80,29 @@ def same_record(a, b) -> bool:
     left, right = dataclasses.asdict(a), dataclasses.asdict(b)
     return left.keys() == right.keys() and all(
         left[k] == right[k] or (left[k] != left[k] and right[k] != right[k]) for k in left)
+
+
+def base_case_with(tmp_path, old: str, new: str):
+    """``experiments/uppsala_base.yaml`` with ``old`` replaced by ``new`` once (paths made absolute), written to
+    ``tmp_path``: the base case (the ``lagnelov2020`` profile's carry-over runs) with one system changed."""
+    from fleetsim.paths import EXPERIMENTS_DIR
+
+    text = (EXPERIMENTS_DIR / "uppsala_base.yaml").read_text()
+    text = text.replace("farm: farms/", f"farm: {EXPERIMENTS_DIR.parent}/farms/")
+    text = text.replace("weather: weather/", f"weather: {EXPERIMENTS_DIR.parent}/weather/")
+    assert old in text
+    path = tmp_path / "changed.yaml"
+    path.write_text(text.replace(old, new, 1))
+    return path
+
+
+def refused_before_it_runs(path, tmp_path) -> str:
+    """Plan the experiment at ``path``: it must raise a ConfigError and write nothing; returns the message."""
+    from fleetsim.batch import plan_batch
+    from fleetsim.exceptions import ConfigError
+
+    out = tmp_path / "out"
+    with pytest.raises(ConfigError) as err:
+        plan_batch(path, out=out)
+    assert not out.exists()
+    return str(err.value)

@@ -18,7 +18,15 @@ from fleetsim.inputs.road import road_trips
 from fleetsim.physics.energy import battery_chain_efficiency
 from fleetsim.sim.scenario import run_scenario_year
 
-from .conftest import CC, state_log, system, tiny_farm, with_
+from .conftest import (
+    CC,
+    base_case_with,
+    refused_before_it_runs,
+    state_log,
+    system,
+    tiny_farm,
+    with_,
+)
 
 FIELDS = ((1, 30.0, 2.0),)
 MOBILE = {"kind": "mobile_exchange", "chargers": 1, "charger_power_kw": 50, "spare_batteries": 1,
@@ -119,20 +127,7 @@ def test_the_supply_is_validated_with_the_fleet_it_serves():
 
 
 def test_an_experiment_with_mobile_exchange_under_carry_over_is_refused_before_it_runs(tmp_path):
-    from fleetsim.batch import plan_batch
-    from fleetsim.paths import EXPERIMENTS_DIR
-
-    text = (EXPERIMENTS_DIR / "uppsala_base.yaml").read_text()
-    text = text.replace("farm: farms/", f"farm: {EXPERIMENTS_DIR.parent}/farms/")
-    text = text.replace("weather: weather/", f"weather: {EXPERIMENTS_DIR.parent}/weather/")
-    old = "energy_supply: {kind: conductive, chargers: 1, charger_power_kw: 50}"
-    assert old in text
-    text = text.replace(old, "energy_supply: {kind: mobile_exchange, chargers: 1, charger_power_kw: 50, "
-                             "spare_batteries: 1}", 1)
-    path = tmp_path / "mobile.yaml"
-    path.write_text(text)
-    out = tmp_path / "out"
-    with pytest.raises(ConfigError) as err:
-        plan_batch(path, out=out)
-    assert "systems[CC].energy_supply.kind" in str(err.value) and "until_complete" in str(err.value)
-    assert not out.exists()
+    path = base_case_with(tmp_path, "energy_supply: {kind: conductive, chargers: 1, charger_power_kw: 50}",
+                          "energy_supply: {kind: mobile_exchange, chargers: 1, charger_power_kw: 50, spare_batteries: 1}")
+    message = refused_before_it_runs(path, tmp_path)
+    assert "systems[CC].energy_supply.kind" in message and "until_complete" in message

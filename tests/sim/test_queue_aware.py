@@ -16,7 +16,15 @@ from fleetsim.exceptions import ConfigError
 from fleetsim.physics.energy import battery_chain_efficiency
 from fleetsim.sim.scenario import run_scenario_year
 
-from .conftest import CC, state_log, system, tiny_farm, with_
+from .conftest import (
+    CC,
+    base_case_with,
+    refused_before_it_runs,
+    state_log,
+    system,
+    tiny_farm,
+    with_,
+)
 
 FARM_FIELDS = ((1, 30.0, 1.0),)
 CHAIN = battery_chain_efficiency(0.97, 0.95, 0.85)  # η_b η_m η_t of SPEC §7
@@ -122,18 +130,7 @@ def test_the_policy_is_validated_by_the_schema():
 
 
 def test_an_experiment_with_queue_aware_under_carry_over_is_refused_before_it_runs(tmp_path):
-    from fleetsim.batch import plan_batch
-    from fleetsim.paths import EXPERIMENTS_DIR
-
-    text = (EXPERIMENTS_DIR / "uppsala_base.yaml").read_text()
-    text = text.replace("farm: farms/", f"farm: {EXPERIMENTS_DIR.parent}/farms/")
-    text = text.replace("weather: weather/", f"weather: {EXPERIMENTS_DIR.parent}/weather/")
-    text = text.replace("    schedule: {kind: autonomous}\n  - name: BES",
-                        "    schedule: {kind: autonomous}\n    charging: {kind: queue_aware}\n  - name: BES", 1)
-    path = tmp_path / "aware.yaml"
-    path.write_text(text)
-    out = tmp_path / "out"
-    with pytest.raises(ConfigError) as err:
-        plan_batch(path, out=out)
-    assert "systems[CC].charging.kind" in str(err.value) and "until_complete" in str(err.value)
-    assert not out.exists()
+    path = base_case_with(tmp_path, "    schedule: {kind: autonomous}\n  - name: BES",
+                          "    schedule: {kind: autonomous}\n    charging: {kind: queue_aware}\n  - name: BES")
+    message = refused_before_it_runs(path, tmp_path)
+    assert "systems[CC].charging.kind" in message and "until_complete" in message

@@ -9,7 +9,15 @@ from fleetsim.inputs.road import road_trips
 from fleetsim.sim.dispatch import SplitFields, supports_carry_over
 from fleetsim.sim.scenario import run_scenario_year
 
-from .conftest import DIESEL, state_log, system, tiny_farm, with_
+from .conftest import (
+    DIESEL,
+    base_case_with,
+    refused_before_it_runs,
+    state_log,
+    system,
+    tiny_farm,
+    with_,
+)
 
 # two fields of 2 ha, the far one first in field order: the nearest-first rule must pick field 2 first
 FIELDS = ((1, 2.0, 3.0), (2, 2.0, 1.0))
@@ -76,21 +84,13 @@ def test_split_fields_refuses_carry_over_runs():
 
 def test_an_experiment_with_split_fields_under_carry_over_is_refused_before_it_runs(tmp_path):
     from fleetsim.batch import plan_batch
-    from fleetsim.exceptions import ConfigError
-    from fleetsim.paths import EXPERIMENTS_DIR
 
-    text = (EXPERIMENTS_DIR / "uppsala_base.yaml").read_text()
-    text = text.replace("farm: farms/", f"farm: {EXPERIMENTS_DIR.parent}/farms/")
-    text = text.replace("weather: weather/", f"weather: {EXPERIMENTS_DIR.parent}/weather/")
-    text = text.replace("    schedule: {kind: autonomous}\n  - name: BES",
-                        "    schedule: {kind: autonomous}\n    dispatch: split_fields\n  - name: BES", 1)
-    path = tmp_path / "split.yaml"
-    path.write_text(text)
+    path = base_case_with(tmp_path, "    schedule: {kind: autonomous}\n  - name: BES",
+                          "    schedule: {kind: autonomous}\n    dispatch: split_fields\n  - name: BES")
+    message = refused_before_it_runs(path, tmp_path)
+    assert "systems[CC].dispatch" in message and "until_complete" in message
+    text = path.read_text()
     out = tmp_path / "out"
-    with pytest.raises(ConfigError) as err:
-        plan_batch(path, out=out)
-    assert "systems[CC].dispatch" in str(err.value) and "until_complete" in str(err.value)
-    assert not out.exists()
     # with runs that end at the task's completion it plans
     path.write_text(text.replace("model_profile: lagnelov2020", "model_profile: lagnelov2020\nmodel_options: "
                                  "{field_runs: until_complete}"))
