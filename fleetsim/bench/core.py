@@ -433,7 +433,7 @@ def run_all(
         from fleetsim.bench.policies import bench_policies
 
         report("operating policies: cost per scenario-year of every variant of experiments/policies.yaml …")
-        out.update(bench_policies(weather=weather, raw=raw))
+        out.update(bench_policies(raw, weather=weather))
     if "dp" in parts:
         report("series-hybrid DP on the 8-h cycle …")
         dp, rate = raw.bracketed(bench_dp)

@@ -15,7 +15,6 @@ import statistics
 from pathlib import Path
 from typing import Any
 
-from fleetsim.bench.core import RawRates
 from fleetsim.paths import EXPERIMENTS_DIR
 
 
@@ -33,16 +32,16 @@ def point_label(name: str, values: tuple[tuple[str, Any], ...]) -> str:
     return " ".join([name, *(f"{k}={v}" for k, v in values if study.get(k) != v)])
 
 
-def bench_policies(n_seasons: int = 5, experiment: Path | None = None, weather: Path | None = None,
-                   raw: RawRates | None = None) -> dict[str, Any]:
+def bench_policies(raw: Any, n_seasons: int = 5, experiment: Path | None = None,
+                   weather: Path | None = None) -> dict[str, Any]:
     """Median cost per scenario-year of every policy variant [ms and tmo], its events and its ratio to the study's
-    policy of the same system (see the module docstring)."""
+    policy of the same system (see the module docstring); ``raw``: the bench's
+    :class:`~fleetsim.bench.core.RawRates` (the raw SimPy rate measured beside each scenario-year)."""
     from fleetsim.config.experiment import expand_points, load_experiment
     from fleetsim.inputs.soil import season_soil
     from fleetsim.sim.scenario import run_scenario_year
     from fleetsim.weather.dataset import WeatherDataset
 
-    raw = raw if raw is not None else RawRates()
     exp = load_experiment(experiment or EXPERIMENTS_DIR / "policies.yaml", weather_override=weather)
     seasons = WeatherDataset.load(exp.weather_path).select(exp.spec.seasons)[:n_seasons]
     points = expand_points(exp)

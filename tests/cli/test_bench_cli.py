@@ -66,9 +66,10 @@ def test_bench_without_timed_parts_prints_no_raw_rate(capsys):
 
 
 def test_bench_policies_times_every_variant_against_its_study_policy():
+    from fleetsim.bench import RawRates
     from fleetsim.bench.policies import bench_policies
 
-    fig = bench_policies(n_seasons=1)
+    fig = bench_policies(RawRates(), n_seasons=1)
     norm, ratio = fig["policy_scenario_year_norm"], fig["policy_cost_ratio"]
     systems = ("CC", "BES", "CC*", "BES*")
     variants = ("dispatch=split_fields", "charging.kind=proportional", "charging.kind=opportunistic",
