@@ -24,6 +24,7 @@ from pydantic import (
     model_validator,
 )
 
+from fleetsim.config.analysis import AnalysisSpec, analysis_sample, sample_values
 from fleetsim.config.load import read_yaml, validate
 from fleetsim.config.model import (
     PROFILES,
@@ -81,6 +82,8 @@ class ExperimentSpec(Spec):
     model_options: ModelOverrides = ModelOverrides()
     systems: tuple[SystemSpec, ...] = Field(min_length=1)
     sweep: SweepSpec | None = None
+    #: global sensitivity analysis (fleetsim.config.analysis): its sample rows are the experiment's points
+    analysis: AnalysisSpec | None = None
     #: cross-system pairs for the report (``policies.csv``, path ``system``): variant system → reference system,
     #: both systems of this experiment, compared at their base points season by season
     compare: dict[str, str] = Field(default_factory=dict)
@@ -115,6 +118,13 @@ class ExperimentSpec(Spec):
         names = [s.name for s in self.systems]
         if len(set(names)) != len(names):
             raise ValueError(f"system names must be unique, got {names}")
+        if self.sweep is not None and self.analysis is not None:
+            raise ValueError("an experiment has a sweep or an analysis, not both (the analysis draws its own points)")
+        if self.analysis is not None:
+            for path, p in self.analysis.parameters.items():
+                for s in p.systems or ():
+                    if s not in names:
+                        raise ValueError(f"analysis parameter {path!r} names system {s!r}, not one of {names}")
         if self.sweep is not None:
             for path, p in self.sweep.parameters.items():
                 for s in p.systems or ():
@@ -311,6 +321,8 @@ def expand_points(exp: Experiment) -> list[SweepPoint]:
     """
     points: list[SweepPoint] = []
     sweep = exp.spec.sweep
+    if exp.spec.analysis is not None:
+        return _analysis_points(exp)
     if sweep is not None:
         for path, p in sweep.parameters.items():
             if p.systems is None and not any(_has_path(s, path) for s in exp.spec.systems):
@@ -342,5 +354,34 @@ def expand_points(exp: Experiment) -> list[SweepPoint]:
     return points
 
 
+def _analysis_points(exp: Experiment) -> list[SweepPoint]:
+    """The points of a sensitivity analysis: every sample row (:func:`fleetsim.config.analysis.analysis_sample`) on
+    every system, with the parameters that apply to it (those it names, or every system that has the path)."""
+    analysis = exp.spec.analysis
+    assert analysis is not None
+    for path, p in analysis.parameters.items():
+        if p.systems is None and not any(_has_path(s, path) for s in exp.spec.systems):
+            raise ConfigError(exp.path, f"analysis.parameters.{path}", [p.low, p.high],
+                              "not a config path of any system (e.g. 'vehicles.count', "
+                              "'energy_supply.charger_power_kw', 'farm.fields.distance_km')")
+    rows = analysis_sample(analysis)
+    points: list[SweepPoint] = []
+    for si, system in enumerate(exp.spec.systems):
+        applies = {path for path, p in analysis.parameters.items()
+                   if (p.systems is None and _has_path(system, path)) or (p.systems is not None and system.name in p.systems)}
+        mass_written = "mass_kg" in system.vehicles.model_fields_set
+        for pi, row in enumerate(rows):
+            combo = tuple((path, v) for path, v in sample_values(analysis, row) if path in applies)
+            farm, sys_ = apply_overrides(exp.farm, system, combo, exp.path)
+            model = point_model(exp, combo, exp.path)
+            mass_given = mass_written or any(path == "vehicles.mass_kg" for path, _ in combo)
+            farm, sys_ = apply_model(farm, sys_, model, mass_given=mass_given)
+            points.append(SweepPoint(si, pi, combo, sys_, farm, model))
+    return points
+
+
 def swept_paths(exp: Experiment) -> list[str]:
+    """The config paths a sweep or an analysis varies (the runs' extra columns)."""
+    if exp.spec.analysis is not None:
+        return list(exp.spec.analysis.parameters)
     return list(exp.spec.sweep.parameters) if exp.spec.sweep is not None else []

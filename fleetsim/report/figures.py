@@ -35,6 +35,11 @@ from fleetsim.report.fig_sweeps import (
 )
 from fleetsim.report.policies import write_policy_table
 from fleetsim.report.results import NotFleetResults, ReportError, Results, load_results
+from fleetsim.report.sensitivity import (
+    analysis_spec,
+    fig_sensitivity,
+    write_sensitivity,
+)
 from fleetsim.report.style import DPI, file_stem, path_label, value_label
 
 __all__ = [
@@ -111,7 +116,7 @@ def make_report(out_dir: Path, *, formats: Sequence[str] = ("png",),
         log.info("skipping %s", exc)
         return []
     figdir = Path(out_dir) / "figures"
-    written: list[Path] = [*write_ablation_tables(res), *write_policy_table(res)]
+    written: list[Path] = [*write_ablation_tables(res), *write_policy_table(res), *write_sensitivity(res)]
     if progress is not None:
         progress(f"drawing figures into {figdir} …")
     for stem, fig in draw_figures(res):
@@ -123,6 +128,20 @@ def make_report(out_dir: Path, *, formats: Sequence[str] = ("png",),
 
 def draw_figures(res: Results) -> Iterator[tuple[str, Figure]]:
     """Every figure the results have something to show for, as (file stem, figure), drawn one at a time."""
+    if analysis_spec(res) is not None:  # a sensitivity analysis: its points are samples, not cases to compare
+        jobs: list[tuple[str, Callable[[Results], Figure | None]]] = [("sensitivity", fig_sensitivity)]
+    else:
+        jobs = _case_figures(res)
+    for stem, draw in jobs:
+        fig = draw(res)
+        if fig is None:
+            log.info("%s: nothing to draw for %s", res.out_dir, stem)
+            continue
+        yield stem, fig
+
+
+def _case_figures(res: Results) -> list[tuple[str, Callable[[Results], Figure | None]]]:
+    """The figures of an experiment of cases: its systems, sweep points and policy variants."""
     jobs: list[tuple[str, Callable[[Results], Figure | None]]] = [
         ("t_d_distribution", fig_distribution),
         ("spring_by_date", fig_spring_by_date),
@@ -136,9 +155,4 @@ def draw_figures(res: Results) -> Iterator[tuple[str, Figure]]:
             jobs.append((f"sweep_{file_stem(path)}", lambda r, p=path: fig_sweep(r, p)))
     jobs += [("policy_t_spring", fig_policy_t_spring), ("policy_time_split", fig_policy_time_split),
              ("factorial_panels", fig_factorial_panels), ("factorial_gains", fig_factorial_gains)]
-    for stem, draw in jobs:
-        fig = draw(res)
-        if fig is None:
-            log.info("%s: nothing to draw for %s", res.out_dir, stem)
-            continue
-        yield stem, fig
+    return jobs

@@ -137,7 +137,10 @@ def plan_experiment(exp: Experiment, options: PlanOptions) -> BatchPlan:
         field="seasons" if seasons is None else "--seasons",
     )
     swept = tuple(swept_paths(exp))
-    types = tuple(sweep_type(list(spec.sweep.parameters[p].values)) for p in swept) if spec.sweep else ()
+    if spec.analysis is not None:  # (a sample of floats, or whole numbers for integer inputs)
+        types = tuple(pa.int64() if spec.analysis.parameters[p].integer else pa.float64() for p in swept)
+    else:
+        types = tuple(sweep_type(list(spec.sweep.parameters[p].values)) for p in swept) if spec.sweep else ()
     scenarios = tuple(expand_scenarios(points, [(i, s.label) for i, s in sel.seasons], spec.replicates))
     chash = config_hash(exp, sel)
     out_dir = exp.out_dir(out)
@@ -272,6 +275,7 @@ def _finish(plan: BatchPlan, store: ResultsStore, ex: Executor, started: dt.date
         "swept_paths": list(plan.swept),
         "base": base_values(exp, plan.swept),
         "sweep_mode": exp.spec.sweep.mode if exp.spec.sweep else None,
+        **({"analysis": exp.spec.analysis.model_dump(mode="json")} if exp.spec.analysis is not None else {}),
         "sweep_points": len(plan.points),
         "weather": {
             "folder": str(plan.weather.folder.resolve()),
