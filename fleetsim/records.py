@@ -184,6 +184,25 @@ class RunRecord(Record):
         return cls(status="error", error=message, complete=False, **values)
 
 
+@dataclass(frozen=True, kw_only=True)
+class CostRecord(Record):
+    """The cost of one scenario-year (issue 13, docs/economics.md): the columns ``runs.parquet`` gets after the run
+    record's when the experiment names a price book (``prices:``); a failed run's are NaN."""
+
+    table: ClassVar[str] = "runs"
+
+    cost_capital_eur: float = _f64("EUR", "annualised capital: vehicles, spare batteries and their replacements, "
+                                          "chargers and grid connection, less resale; housing and insurance")
+    cost_energy_eur: float = _f64("EUR", "grid electricity and diesel (with lubricant) of the season")
+    cost_maintenance_eur: float = _f64("EUR", "repair and maintenance for the season's hours (ASABE, A2024 Eq. 35-36)")
+    cost_labour_eur: float = _f64("EUR", "drivers of a manned fleet; supervision of an autonomous one")
+    cost_timeliness_eur: float = _f64("EUR", "yield lost by sowing after the price book's reference dates")
+    cost_total_eur: float = _f64("EUR", "the sum of the five costs")
+    cost_total_eur_per_ha: float = _f64("EUR/ha", "the total per hectare of the farm")
+    co2_kg: float = _f64("kg", "CO2 of the season: diesel, grid electricity and battery manufacture annualised "
+                                "(B2022 IV-E factors of the price book)")
+
+
 # ---------------------------------------------------------------------------------------------------------- vehicles
 def _state_hours(state: str) -> str:
     return f"hours in state {state}"

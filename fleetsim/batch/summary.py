@@ -25,6 +25,10 @@ MEANS = (
     "idle_days", "grid_energy_kwh", "diesel_l", "wheel_energy_kwh", "unfinished_ha", "hours_per_ha",
 )
 
+#: The cost columns (an experiment with ``prices:``, fleetsim.batch.costs): mean and spread, only when present.
+COSTS = ("cost_total_eur_per_ha", "cost_total_eur", "cost_capital_eur", "cost_energy_eur", "cost_maintenance_eur",
+         "cost_labour_eur", "cost_timeliness_eur", "co2_kg")
+
 
 def summarise(runs: pd.DataFrame, swept: Sequence[str]) -> pd.DataFrame:
     """The summary table of ``runs`` (as read from runs.parquet), in the order systems and points appear."""
@@ -45,7 +49,7 @@ def summarise(runs: pd.DataFrame, swept: Sequence[str]) -> pd.DataFrame:
     season = runs["season"].to_numpy()
     complete = runs["complete"].to_numpy()
     error = runs["error"].to_numpy() if "error" in runs else None
-    metrics = {m: runs[m].to_numpy(dtype=float) for m in (*DISTRIBUTED, *MEANS) if m in runs}
+    metrics = {m: runs[m].to_numpy(dtype=float) for m in (*DISTRIBUTED, *MEANS, *COSTS) if m in runs}
     key_values = [runs[k].to_numpy() for k in keys]
     for idx in np.split(order, bounds):
         ok = idx[ok_all[idx]]
@@ -72,6 +76,14 @@ def summarise(runs: pd.DataFrame, swept: Sequence[str]) -> pd.DataFrame:
             x = metrics[m][ok] if m in metrics else np.array([])
             x = x[~np.isnan(x)]
             row[f"{m}_mean"] = float(x.mean()) if x.size else np.nan
+        for m in COSTS:
+            if m not in metrics:
+                continue
+            x = metrics[m][ok]
+            x = x[~np.isnan(x)]
+            row[f"{m}_mean"] = float(x.mean()) if x.size else np.nan
+            row[f"{m}_p10"] = float(np.percentile(x, 10)) if x.size else np.nan
+            row[f"{m}_p90"] = float(np.percentile(x, 90)) if x.size else np.nan
         rows.append(row)
     return pd.DataFrame(rows)
 
@@ -99,6 +111,9 @@ def format_table(summary: pd.DataFrame, swept: Sequence[str], *, max_rows: int =
     head = ["system", *swept, "complete", "T_D mean [d]", "T_D median [d]", "T_D std [d]",
             "T_spring mean [d]", "T_spring median [d]", "T_spring std [d]", "unfinished [ha]", "grid [kWh]",
             "diesel [L]"]
+    priced = "cost_total_eur_per_ha_mean" in summary.columns  # (an experiment with a price book)
+    if priced:
+        head += ["cost mean [EUR/ha]", "cost p10–p90 [EUR/ha]", "CO2 [t]"]
     body: list[list[str]] = []
     marked = failed = False
     for _, r in summary.head(max_rows).iterrows():
@@ -120,6 +135,12 @@ def format_table(summary: pd.DataFrame, swept: Sequence[str], *, max_rows: int =
         for m, fmt in (("unfinished_ha_mean", "{:.1f}"), ("grid_energy_kwh_mean", "{:,.0f}"), ("diesel_l_mean", "{:,.0f}")):
             v = r.get(m, np.nan)
             cells.append("–" if v is None or np.isnan(v) else fmt.format(v))
+        if priced:
+            mean, p10, p90 = (r[f"cost_total_eur_per_ha_{s}"] for s in ("mean", "p10", "p90"))
+            cells.append("–" if np.isnan(mean) else f"{mean:,.0f}")
+            cells.append("–" if np.isnan(p10) else f"{p10:,.0f}–{p90:,.0f}")
+            co2 = r.get("co2_kg_mean", np.nan)
+            cells.append("–" if np.isnan(co2) else f"{co2 / 1000:,.1f}")
         body.append(cells)
     widths = [max(len(h), *(len(b[i]) for b in body)) if body else len(h) for i, h in enumerate(head)]
     lines = ["  ".join(h.rjust(w) if i else h.ljust(w) for i, (h, w) in enumerate(zip(head, widths)))]
@@ -129,6 +150,9 @@ def format_table(summary: pd.DataFrame, swept: Sequence[str], *, max_rows: int =
     if len(summary) > max_rows:
         lines.append(f"… {len(summary) - max_rows} more rows in summary.csv")
     lines.append("complete: seasons that finished all field work / seasons run; grid kWh and diesel L are per season.")
+    if priced:
+        lines.append("cost: the season's total cost per hectare of the farm (capital annualised, energy, maintenance, "
+                     "labour, timeliness; docs/economics.md), its mean and 10-90 % range over the seasons; CO2 per season.")
     if marked:
         lines.append("* over seasons that include some that did not finish all work: their T_D counts to the end of the "
                      "weather record (a lower bound) and their work left undone is in 'unfinished'.")

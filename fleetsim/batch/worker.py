@@ -19,13 +19,16 @@ from typing import Any
 import numpy as np
 import pyarrow as pa
 
+from fleetsim.batch.costs import failed_cost, scenario_cost
 from fleetsim.batch.scenarios import ScenarioYear, scenario_generator, sweep_values
 from fleetsim.config.experiment import SweepPoint
+from fleetsim.config.prices import PriceBook
 from fleetsim.config.schema import FarmSpec
 from fleetsim.inputs.fieldwork import draft_spread_factors
 from fleetsim.inputs.soil import SeasonSoil, season_soil
 from fleetsim.records import (
     RECORDS,
+    CostRecord,
     Record,
     RunRecord,
     StateRecord,
@@ -75,6 +78,8 @@ class BatchContext:
     points: Mapping[tuple[int, int], SweepPoint]
     seasons: Mapping[int, WeatherSeason]
     scenarios: tuple[ScenarioYear, ...]
+    #: the experiment's price book (``prices:``): the runs get the cost columns (fleetsim.batch.costs)
+    prices: PriceBook | None = None
 
 
 @dataclass
@@ -136,6 +141,7 @@ def run_chunk(ctx: BatchContext, orders: Sequence[int]) -> ChunkResult:
     from fleetsim.sim.scenario import run_scenario_year
 
     runs: list[RunRecord] = []
+    costs: list[CostRecord] = []
     vehicles: list[tuple[ScenarioYear, list[VehicleRecord]]] = []
     tasks: list[tuple[ScenarioYear, list[TaskRecord]]] = []
     states: list[tuple[ScenarioYear, dict[str, np.ndarray]]] = []
@@ -151,9 +157,13 @@ def run_chunk(ctx: BatchContext, orders: Sequence[int]) -> ChunkResult:
         except Exception as exc:  # noqa: BLE001 - any failure of one scenario-year is recorded, the batch goes on
             log.info("scenario-year %s failed: %s", sc.key, exc)
             runs.append(RunRecord.failed(f"{type(exc).__name__}: {exc}"))
+            costs.append(failed_cost())
             n_error += 1
         else:
             runs.append(res.run)
+            if ctx.prices is not None:
+                costs.append(scenario_cost(point.farm, point.system, ctx.prices, res.run, res.vehicles, res.tasks,
+                                           stop_h=res.simulated_h, bes_pool=point.model.bes_pool))
             vehicles.append((sc, res.vehicles))
             tasks.append((sc, res.tasks))
             if ctx.keep_states:
@@ -161,7 +171,7 @@ def run_chunk(ctx: BatchContext, orders: Sequence[int]) -> ChunkResult:
             n_ok += 1
     scs = [ctx.scenarios[o] for o in orders]
     tables = {
-        "runs": _runs_table(ctx, scs, runs),
+        "runs": _runs_table(ctx, scs, runs, costs),
         "vehicles": _records_table(ctx, VehicleRecord, vehicles),
         "tasks": _records_table(ctx, TaskRecord, tasks),
         "states": _states_table(ctx, states),
@@ -186,8 +196,9 @@ def key_fields(ctx: BatchContext) -> list[pa.Field]:
 
 
 def runs_schema(ctx: BatchContext) -> pa.Schema:
-    """The schema of runs.parquet (SPEC §13.1)."""
-    return pa.schema([*key_fields(ctx), *arrow_fields(RunRecord)])
+    """The schema of runs.parquet (SPEC §13.1); with a price book, the cost columns after the run record's."""
+    costs = arrow_fields(CostRecord) if ctx.prices is not None else []
+    return pa.schema([*key_fields(ctx), *arrow_fields(RunRecord), *costs])
 
 
 def _keys(ctx: BatchContext, sc: ScenarioYear) -> list[Any]:
@@ -205,9 +216,12 @@ def _key_columns(ctx: BatchContext, items: Sequence[tuple[ScenarioYear, int]]) -
     return out
 
 
-def _runs_table(ctx: BatchContext, scs: Sequence[ScenarioYear], rows: Sequence[RunRecord]) -> pa.Table:
+def _runs_table(ctx: BatchContext, scs: Sequence[ScenarioYear], rows: Sequence[RunRecord],
+                costs: Sequence[CostRecord] = ()) -> pa.Table:
     cols = _key_columns(ctx, [(sc, 1) for sc in scs])
     cols.update(arrow_columns(RunRecord, rows))
+    if ctx.prices is not None:
+        cols.update(arrow_columns(CostRecord, costs))
     schema = runs_schema(ctx).append(pa.field(ORDER_COLUMN, pa.int64()))
     return pa.table(cols, schema=schema)
 

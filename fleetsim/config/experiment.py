@@ -84,6 +84,8 @@ class ExperimentSpec(Spec):
     sweep: SweepSpec | None = None
     #: global sensitivity analysis (fleetsim.config.analysis): its sample rows are the experiment's points
     analysis: AnalysisSpec | None = None
+    #: a price book (a name of data/prices/ or a YAML file): the runs get the fleet cost columns (docs/economics.md)
+    prices: str | None = None
     #: cross-system pairs for the report (``policies.csv``, path ``system``): variant system → reference system,
     #: both systems of this experiment, compared at their base points season by season
     compare: dict[str, str] = Field(default_factory=dict)

@@ -112,6 +112,23 @@ class EmissionFactors(Spec):
     diesel_heating_value: Price | None = None
 
 
+class LabourTerms(Spec):
+    #: a driver's (or supervisor's) cost per hour, employer's costs included
+    driver_per_h: Price | None = None
+    #: supervision hours per working hour of an autonomous vehicle (field work and transport)
+    supervision_per_vehicle_h: Price | None = None
+
+
+class TimelinessTerms(Spec):
+    """The yield lost when a crop's ``operation`` (its sowing) finishes after ``reference_date``: ``loss_per_day``
+    of the crop's value per hectare for every day late."""
+
+    operation: Annotated[str, Field(min_length=1)]
+    reference_date: Annotated[str, Field(pattern=r"^(0[1-9]|1[0-2])-(0[1-9]|[12][0-9]|3[01])$")]
+    loss_per_day: Price
+    crop_value_per_ha: Price
+
+
 class PriceBook(Spec):
     """A price book (``data/prices/*.yaml``)."""
 
@@ -125,6 +142,9 @@ class PriceBook(Spec):
     finance: FinanceTerms = FinanceTerms()
     ownership: OwnershipTerms = OwnershipTerms()
     emissions: EmissionFactors = EmissionFactors()
+    labour: LabourTerms = LabourTerms()
+    #: per crop (the farm's crop names)
+    timeliness: dict[str, TimelinessTerms] = Field(default_factory=dict)
 
     def entry(self, path: str, file: Any = None) -> Price | PriceCurve:
         """The entry at ``path`` (``section.name``); one the book lacks is a ConfigError naming the book and the

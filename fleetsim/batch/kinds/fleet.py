@@ -16,6 +16,7 @@ import json
 import logging
 import platform
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -27,6 +28,7 @@ import pyarrow.parquet as pq
 
 from fleetsim._version import __version__
 from fleetsim.batch.checks import check_experiment
+from fleetsim.batch.costs import check_prices
 from fleetsim.batch.executors import Executor, Task
 from fleetsim.batch.kinds.base import ExperimentKind, PlanOptions
 from fleetsim.batch.outdir import check_out_dir
@@ -34,7 +36,14 @@ from fleetsim.batch.scenarios import ScenarioYear, expand_scenarios, make_chunks
 from fleetsim.batch.store import ResultsStore, write_atomic_bytes
 from fleetsim.batch.summary import summarise
 from fleetsim.batch.synth_cache import WeatherSelection, select_weather
-from fleetsim.batch.worker import BatchContext, ChunkResult, key_fields, run_chunk, runs_schema, sweep_type
+from fleetsim.batch.worker import (
+    BatchContext,
+    ChunkResult,
+    key_fields,
+    run_chunk,
+    runs_schema,
+    sweep_type,
+)
 from fleetsim.config.experiment import (
     MODEL_PREFIX,
     Experiment,
@@ -43,9 +52,11 @@ from fleetsim.config.experiment import (
     expand_points,
     load_experiment,
     point_model,
+    resolve_path,
     swept_paths,
 )
 from fleetsim.config.model import profile_name
+from fleetsim.config.prices import PRICES_DIR, PriceBook, load_price_book
 from fleetsim.exceptions import ConfigError
 
 log = logging.getLogger(__name__)
@@ -98,10 +109,27 @@ class BatchOutcome:
     signal: str | None = None
 
 
-def config_hash(exp: Experiment, weather: WeatherSelection) -> str:
+def experiment_prices(exp: Experiment, points: Sequence[SweepPoint]) -> PriceBook | None:
+    """The experiment's price book (``prices:``), checked for every price its systems' costs need."""
+    if exp.spec.prices is None:
+        return None
+    try:
+        name = exp.spec.prices
+        book = load_price_book(resolve_path(name, exp.path) if name.endswith((".yaml", ".yml")) else name)
+    except ConfigError as err:
+        if err.field == "(file)":
+            raise ConfigError(exp.path, "prices", exp.spec.prices, "no such price book (a name of data/prices/, "
+                              f"one of {', '.join(sorted(p.stem for p in PRICES_DIR.glob('*.yaml')))}, or a "
+                              "YAML file)") from None
+        raise
+    check_prices(book, [p.system for p in points], exp.path)
+    return book
+
+
+def config_hash(exp: Experiment, weather: WeatherSelection, prices: PriceBook | None = None) -> str:
     """SHA-256 of everything that decides the results: the experiment (less its name, description, output folder,
     season selection text and the report's ``compare`` pairs), the resolved farm, the selected seasons' data and
-    indices, and fleetsim's version."""
+    indices, fleetsim's version and, when it names one, its price book's contents."""
     payload = {
         "experiment": exp.spec.model_dump(mode="json", exclude={"name", "description", "out", "seasons", "compare"}),
         "farm": exp.farm.model_dump(mode="json"),
@@ -109,6 +137,8 @@ def config_hash(exp: Experiment, weather: WeatherSelection) -> str:
         "seasons": [[i, s.label] for i, s in weather.seasons],
         "fleetsim": __version__,
     }
+    if prices is not None:  # (the book's numbers decide the cost columns: a changed book is not resumed)
+        payload["prices"] = prices.model_dump(mode="json")
     return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()
 
 
@@ -136,13 +166,14 @@ def plan_experiment(exp: Experiment, options: PlanOptions) -> BatchPlan:
         exp.weather_path, spec.seasons if seasons is None else seasons, file=exp.path,
         field="seasons" if seasons is None else "--seasons",
     )
+    book = experiment_prices(exp, points)
     swept = tuple(swept_paths(exp))
     if spec.analysis is not None:  # (a sample of floats, or whole numbers for integer inputs)
         types = tuple(pa.int64() if spec.analysis.parameters[p].integer else pa.float64() for p in swept)
     else:
         types = tuple(sweep_type(list(spec.sweep.parameters[p].values)) for p in swept) if spec.sweep else ()
     scenarios = tuple(expand_scenarios(points, [(i, s.label) for i, s in sel.seasons], spec.replicates))
-    chash = config_hash(exp, sel)
+    chash = config_hash(exp, sel, book)
     out_dir = exp.out_dir(out)
     check_out_dir(out_dir, force=force, file=exp.path if out is None else "command line")
     ResultsStore(out_dir).check_resume(chash, resume)
@@ -156,6 +187,7 @@ def plan_experiment(exp: Experiment, options: PlanOptions) -> BatchPlan:
         points={(p.system_index, p.point_index): p for p in points},
         seasons=dict(sel.seasons),
         scenarios=scenarios,
+        prices=book,
     )
     return BatchPlan(exp, sel, points, swept, scenarios, ctx, chash, out_dir, resume, weather_warnings(exp, sel))
 
