@@ -326,11 +326,7 @@ def expand_points(exp: Experiment) -> list[SweepPoint]:
     if exp.spec.analysis is not None:
         return _analysis_points(exp)
     if sweep is not None:
-        for path, p in sweep.parameters.items():
-            if p.systems is None and not any(_has_path(s, path) for s in exp.spec.systems):
-                raise ConfigError(exp.path, f"sweep.parameters.{path}", list(p.values),
-                                  "not a config path of any system (e.g. 'vehicles.count', "
-                                  "'energy_supply.charger_power_kw', 'farm.fields.distance_km')")
+        _check_paths(exp, "sweep.parameters", sweep.parameters)
     for si, system in enumerate(exp.spec.systems):
         if sweep is None:
             combos: list[tuple[tuple[str, Any], ...]] = [()]
@@ -346,14 +342,27 @@ def expand_points(exp: Experiment) -> list[SweepPoint]:
                 combos = [tuple(zip([p for p, _ in params], vals)) for vals in itertools.product(*[v for _, v in params])]
             else:
                 combos = [((path, v),) for path, vals in params for v in vals]
-        mass_written = "mass_kg" in system.vehicles.model_fields_set
-        for pi, combo in enumerate(combos):
-            farm, sys_ = apply_overrides(exp.farm, system, combo, exp.path)
-            model = point_model(exp, combo, exp.path)
-            mass_given = mass_written or any(p == "vehicles.mass_kg" for p, _ in combo)
-            farm, sys_ = apply_model(farm, sys_, model, mass_given=mass_given)
-            points.append(SweepPoint(si, pi, combo, sys_, farm, model))
+        points += [_point(exp, si, pi, system, combo) for pi, combo in enumerate(combos)]
     return points
+
+
+def _point(exp: Experiment, si: int, pi: int, system: SystemSpec, combo: tuple[tuple[str, Any], ...]) -> SweepPoint:
+    """Point ``pi`` of system ``si``: its values applied to the farm, the system and the model options."""
+    farm, sys_ = apply_overrides(exp.farm, system, combo, exp.path)
+    model = point_model(exp, combo, exp.path)
+    mass_given = "mass_kg" in system.vehicles.model_fields_set or any(p == "vehicles.mass_kg" for p, _ in combo)
+    farm, sys_ = apply_model(farm, sys_, model, mass_given=mass_given)
+    return SweepPoint(si, pi, combo, sys_, farm, model)
+
+
+def _check_paths(exp: Experiment, section: str, paths: dict[str, Any]) -> None:
+    """A varied path that no system has (and that names no systems) is refused, naming ``section.path``."""
+    for path, p in paths.items():
+        if p.systems is None and not any(_has_path(s, path) for s in exp.spec.systems):
+            shown = list(p.values) if hasattr(p, "values") else [p.low, p.high]
+            raise ConfigError(exp.path, f"{section}.{path}", shown,
+                              "not a config path of any system (e.g. 'vehicles.count', "
+                              "'energy_supply.charger_power_kw', 'farm.fields.distance_km')")
 
 
 def _analysis_points(exp: Experiment) -> list[SweepPoint]:
@@ -361,24 +370,14 @@ def _analysis_points(exp: Experiment) -> list[SweepPoint]:
     every system, with the parameters that apply to it (those it names, or every system that has the path)."""
     analysis = exp.spec.analysis
     assert analysis is not None
-    for path, p in analysis.parameters.items():
-        if p.systems is None and not any(_has_path(s, path) for s in exp.spec.systems):
-            raise ConfigError(exp.path, f"analysis.parameters.{path}", [p.low, p.high],
-                              "not a config path of any system (e.g. 'vehicles.count', "
-                              "'energy_supply.charger_power_kw', 'farm.fields.distance_km')")
+    _check_paths(exp, "analysis.parameters", analysis.parameters)
     rows = analysis_sample(analysis)
     points: list[SweepPoint] = []
     for si, system in enumerate(exp.spec.systems):
         applies = {path for path, p in analysis.parameters.items()
                    if (p.systems is None and _has_path(system, path)) or (p.systems is not None and system.name in p.systems)}
-        mass_written = "mass_kg" in system.vehicles.model_fields_set
-        for pi, row in enumerate(rows):
-            combo = tuple((path, v) for path, v in sample_values(analysis, row) if path in applies)
-            farm, sys_ = apply_overrides(exp.farm, system, combo, exp.path)
-            model = point_model(exp, combo, exp.path)
-            mass_given = mass_written or any(path == "vehicles.mass_kg" for path, _ in combo)
-            farm, sys_ = apply_model(farm, sys_, model, mass_given=mass_given)
-            points.append(SweepPoint(si, pi, combo, sys_, farm, model))
+        points += [_point(exp, si, pi, system, tuple((path, v) for path, v in sample_values(analysis, row)
+                                                    if path in applies)) for pi, row in enumerate(rows)]
     return points
 
 
