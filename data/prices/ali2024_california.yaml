@@ -16,7 +16,7 @@ components:
 
 infrastructure:
   # §III-B: no extra cost for Level 1 (about 1.4 kW); 1315 $/kW for Level 2, falling to 586 $/kW towards DC fast
-  # charging (≥ 50 kW). The break points are fleetsim's reading (Level 2 from 7.2 kW; SPEC §18: piecewise-linear
+  # charging (≥ 50 kW). The break points are fleetsim's reading (Level 2 from 7.2 kW; fleetsim's choice: piecewise-linear
   # through those points), docs/economics.md
   grid_upgrade: {points_kw: [1.4, 7.2, 50.0], per_kw: [0.0, 1315.0, 586.0], unit: USD/kW,
                  source: "A2024 §III-B and Fig. 10 (CARB [52]); break points: fleetsim"}

@@ -13,7 +13,7 @@ energy:
                         source: "B2022 §VI-A-2 and -3: ARERA low-voltage non-household, Sept. 2021, night charging"}
 
 components:
-  # §VI-A-3 prints "ICE 200 €/kWh": a typo for €/kW (SPEC §18)
+  # §VI-A-3 prints "ICE 200 €/kWh": a typo for €/kW
   engine_per_kw: {value: 200.0, low: 50.0, high: 300.0, unit: EUR/kW,
                   source: "B2022 §VI-A-1 (range: Renius, 19 % of a 150-kW tractor) and -3 (standard)"}
   battery_per_kwh: {value: 150.0, low: 50.0, high: 250.0, unit: EUR/kWh,
