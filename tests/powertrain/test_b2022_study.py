@@ -8,7 +8,11 @@ import math
 import pytest
 
 from fleetsim.economics import life_cycle_cost, present_value_factor
-from fleetsim.powertrain.parallel_hybrid.cycles import RPM_TO_RAD_S, calibrated_efficiency, tractor_cycles
+from fleetsim.powertrain.parallel_hybrid.cycles import (
+    RPM_TO_RAD_S,
+    calibrated_efficiency,
+    tractor_cycles,
+)
 from fleetsim.powertrain.parallel_hybrid.simulate import Engine
 from fleetsim.powertrain.parallel_hybrid.sizing import capacity_for
 from fleetsim.powertrain.parallel_hybrid.study import design_variant, price_variant
