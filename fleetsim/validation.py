@@ -77,6 +77,12 @@ def _user_loc(loc: tuple[Any, ...], data: Any, top_kind: str | None = None) -> t
     return tuple(clean)
 
 
+def _field_parts(field: str) -> tuple[str | int, ...]:
+    """A :class:`SpecFieldError`'s dotted field as a location: ``variants[4].battery_from`` → ``('variants', 4,
+    'battery_from')`` (an index in brackets is a list index)."""
+    return tuple(int(p[1:-1]) if p.startswith("[") else p for p in re.findall(r"\[\d+\]|[^.\[\]]+", field))
+
+
 def config_error_from(
     exc: ValidationError, file: Any, data: Any, prefix: str = "", *, top_kind: str | None = None
 ) -> ConfigError:
@@ -87,7 +93,7 @@ def config_error_from(
     kind = err["type"]
     cause = (err.get("ctx") or {}).get("error")
     if isinstance(cause, SpecFieldError):  # a cross-field check names the field at fault
-        loc = (*loc, *cause.field.split("."))
+        loc = (*loc, *_field_parts(cause.field))
     if kind == "union_tag_invalid":  # the field at fault is the tag: 'charging.kind', not 'charging'
         discriminator = str((err.get("ctx") or {}).get("discriminator", ""))
         # (a callable discriminator, an experiment's kind, reads the mapping's 'kind')
@@ -100,7 +106,9 @@ def config_error_from(
     if kind == "extra_forbidden":
         return ConfigError(file, path, err.get("input"), "unknown key (not part of the schema)")
     value = _value_at(data, loc)
-    if value is _MISSING or raw_loc[-1:] == ("[key]",):  # a bad mapping key: show the key, not its section
+    if value is _MISSING and isinstance(cause, SpecFieldError):  # the cross-field check names a field not given
+        value = None
+    elif value is _MISSING or raw_loc[-1:] == ("[key]",):  # a bad mapping key: show the key, not its section
         value = err.get("input")
     return ConfigError(file, path, shown_value(value), plain_message(err["msg"], value))
 

@@ -7,6 +7,7 @@ nothing), :func:`run_batch` (run and store), :func:`run_experiment` (both), and 
 """
 
 from fleetsim.batch.kinds.fleet import BatchOutcome, BatchPlan
+from fleetsim.batch.kinds.parallel_hybrid import StudyOutcome, StudyPlan
 from fleetsim.batch.kinds.sizing import SizingOutcome, SizingPlan
 from fleetsim.batch.runner import Terminated, plan_batch, run_batch, run_experiment
 from fleetsim.batch.summary import format_errors, format_table
@@ -17,6 +18,8 @@ __all__ = [
     "BatchPlan",
     "SizingOutcome",
     "SizingPlan",
+    "StudyOutcome",
+    "StudyPlan",
     "Terminated",
     "format_errors",
     "format_table",

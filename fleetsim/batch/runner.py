@@ -5,7 +5,8 @@ check everything — the inputs, the weather selection, the output folder — wi
 :func:`run_batch` then runs the plan's pending work units on an executor (serial, a local process pool, Dask) with a
 progress bar, hands each finished chunk to the kind, and lets it write its tables and ``manifest.json``. A fleet
 experiment streams its scenario-years to the results store, so an interruption (Ctrl-C, SIGTERM) keeps what was done
-and ``--resume`` goes on from there; a sizing experiment writes its folder whole at the end (docs/batch.md).
+and ``--resume`` goes on from there; a sizing experiment or a parallel-hybrid study writes its folder whole at the
+end (docs/batch.md).
 """
 
 from __future__ import annotations
@@ -29,13 +30,15 @@ from fleetsim.batch.kinds.fleet import (
     plan_experiment,
     weather_warnings,
 )
+from fleetsim.batch.kinds.parallel_hybrid import StudyOutcome, StudyPlan
 from fleetsim.batch.kinds.sizing import SizingOutcome, SizingPlan
 from fleetsim.batch.outdir import check_out_dir
 from fleetsim.config.experiment import Experiment, load_experiment_spec
 
 #: Re-exported from the modules they moved to (fleetsim.batch.kinds.fleet, fleetsim.batch.outdir).
-__all__ = ["BatchOutcome", "BatchPlan", "SizingOutcome", "SizingPlan", "Terminated", "base_values", "check_out_dir",
-           "config_hash", "plan_batch", "run_batch", "run_experiment", "weather_warnings"]
+__all__ = ["BatchOutcome", "BatchPlan", "SizingOutcome", "SizingPlan", "StudyOutcome", "StudyPlan", "Terminated",
+           "base_values", "check_out_dir", "config_hash", "plan_batch", "run_batch", "run_experiment",
+           "weather_warnings"]
 
 
 class Terminated(KeyboardInterrupt):
@@ -54,7 +57,7 @@ def plan_batch(
     seasons: str | int | None = None,
     resume: bool = True,
     force: bool = False,
-) -> BatchPlan | SizingPlan:
+) -> BatchPlan | SizingPlan | StudyPlan:
     """Validate the experiment (any kind), its inputs and the output folder; raise a FleetsimError before writing
     anything.
 
@@ -84,14 +87,14 @@ def _choose_executor(name: str, workers: int | None, scheduler: str | None, n_pe
 
 
 def run_batch(
-    plan: BatchPlan | SizingPlan,
+    plan: BatchPlan | SizingPlan | StudyPlan,
     *,
     executor: str = "local",
     workers: int | None = None,
     scheduler: str | None = None,
     progress: bool = False,
     on_chunk: Callable[[Any], None] | None = None,
-) -> BatchOutcome | SizingOutcome:
+) -> BatchOutcome | SizingOutcome | StudyOutcome:
     """Run the plan's pending work units and write the kind's results (SPEC §13.1, §14).
 
     ``progress`` shows a progress bar on stderr (when it is a terminal); ``on_chunk`` is called after each chunk
@@ -153,7 +156,7 @@ def _restore_sigterm(previous) -> None:
 def run_experiment(path: str | Path, *, out: str | Path | None = None, weather: str | Path | None = None,
                    seasons: str | int | None = None, resume: bool = True, executor: str = "local",
                    workers: int | None = None, scheduler: str | None = None,
-                   progress: bool = False) -> BatchOutcome | SizingOutcome:
+                   progress: bool = False) -> BatchOutcome | SizingOutcome | StudyOutcome:
     """:func:`plan_batch` then :func:`run_batch`."""
     plan = plan_batch(path, out=out, weather=weather, seasons=seasons, resume=resume)
     return run_batch(plan, executor=executor, workers=workers, scheduler=scheduler, progress=progress)

@@ -59,7 +59,8 @@ def run_command(args: argparse.Namespace) -> int:
         raise ConfigError("command line", "--scheduler", args.scheduler, "only with --executor dask")
 
     say = progress_lines(args.quiet)
-    say(f"reading {args.experiment} and planning its work (the scenario-years, or the sizing's DP solves) …")
+    say(f"reading {args.experiment} and planning its work (the scenario-years, the sizing's DP solves or the "
+        "study's variants) …")
     from fleetsim.batch import Terminated, format_table, parse_seasons_option, plan_batch, run_batch
 
     seasons = parse_seasons_option(args.seasons) if args.seasons is not None else None
@@ -76,13 +77,16 @@ def run_command(args: argparse.Namespace) -> int:
     try:
         outcome = run_batch(plan, executor=args.executor, workers=args.workers, scheduler=args.scheduler,
                             progress=not args.quiet)
-    except KeyboardInterrupt as exc:  # a kind that keeps nothing part-way (the sizing: its folder is written whole)
+    except KeyboardInterrupt as exc:  # a kind that keeps nothing part-way (sizing, study: the folder is written whole)
         print(f"fleetsim: interrupted; nothing was written to {plan.out_dir} (run again to start afresh)",
               file=sys.stderr)
         return EXIT_TERMINATED if isinstance(exc, Terminated) else EXIT_INTERRUPTED
     out = outcome.out_dir
     if not args.quiet and plan.kind == "series_hybrid_sizing":  # PE2024's sizing (SPEC §12.3): its summary.json
         print(json.dumps(outcome.summary, indent=2, default=str))
+    elif not args.quiet and plan.kind == "parallel_hybrid_study":  # B2022's study: its Table 4
+        print(f"{plan.name}: {outcome.n_total} variants in {outcome.wall_s:.1f} s → {out}")
+        print(outcome.table)
     elif not args.quiet:
         print(f"{plan.experiment.name}: {outcome.n_total} scenario-years ({outcome.n_ok} ok, {outcome.n_error} error"
               f"{', ' + str(outcome.n_resumed) + ' resumed' if outcome.n_resumed else ''}) in {outcome.wall_s:.1f} s → {out}")

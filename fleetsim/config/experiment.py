@@ -1,7 +1,8 @@
 """Experiment files (SPEC §13): a farm, a weather dataset, seasons, systems, an optional sweep, replicates, seed.
 
 An experiment file is one of the kinds of :data:`AnyExperimentSpec`, a discriminated union on ``kind``: ``fleet``
-(the default, :class:`ExperimentSpec`) or ``series_hybrid_sizing`` (fleetsim.config.sizing).
+(the default, :class:`ExperimentSpec`), ``series_hybrid_sizing`` (fleetsim.config.sizing) or
+``parallel_hybrid_study`` (fleetsim.config.parallel_hybrid).
 
 Everything is validated before anything runs: unknown keys, wrong types, out-of-range values and broken
 references (farm file, weather folder, sweep paths, system names) raise a :class:`ConfigError` naming the file, the
@@ -34,6 +35,7 @@ from fleetsim.config.model import (
     apply_model,
     resolve_model,
 )
+from fleetsim.config.parallel_hybrid import ParallelHybridStudySpec
 from fleetsim.config.schema import FarmSpec, Spec, SystemSpec
 from fleetsim.config.sizing import SizingExperimentSpec
 from fleetsim.exceptions import ConfigError
@@ -142,16 +144,21 @@ def experiment_kind(value: Any) -> str:
     return getattr(value, "kind", "fleet")
 
 
-#: Every experiment file: a discriminated union on ``kind`` (``fleet``, the default, or ``series_hybrid_sizing``).
+#: Every experiment file: a discriminated union on ``kind`` (``fleet``, the default, ``series_hybrid_sizing`` or
+#: ``parallel_hybrid_study``).
 AnyExperimentSpec = Annotated[
-    Annotated[ExperimentSpec, Tag("fleet")] | Annotated[SizingExperimentSpec, Tag("series_hybrid_sizing")],
+    Annotated[ExperimentSpec, Tag("fleet")]
+    | Annotated[SizingExperimentSpec, Tag("series_hybrid_sizing")]
+    | Annotated[ParallelHybridStudySpec, Tag("parallel_hybrid_study")],
     Discriminator(experiment_kind),
 ]
 #: The experiment kinds, in the order of the union.
-EXPERIMENT_KINDS: tuple[str, ...] = ("fleet", "series_hybrid_sizing")
+EXPERIMENT_KINDS: tuple[str, ...] = ("fleet", "series_hybrid_sizing", "parallel_hybrid_study")
 
 
-def load_experiment_spec(path: str | Path) -> tuple[ExperimentSpec | SizingExperimentSpec, dict[str, Any]]:
+def load_experiment_spec(
+    path: str | Path,
+) -> tuple[ExperimentSpec | SizingExperimentSpec | ParallelHybridStudySpec, dict[str, Any]]:
     """Read and validate an experiment file of any kind; returns the spec and the file's raw mapping.
 
     Raises

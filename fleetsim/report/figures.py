@@ -96,7 +96,8 @@ def make_report(out_dir: Path, *, formats: Sequence[str] = ("png",),
     Returns
     -------
     The written files. A series-hybrid sizing results folder gets its own figures
-    (fleetsim.report.sizing.make_sizing_report).
+    (fleetsim.report.sizing.make_sizing_report), a parallel-hybrid study its price maps
+    (fleetsim.report.parallel_hybrid.make_study_report).
 
     Raises
     ------
@@ -109,10 +110,13 @@ def make_report(out_dir: Path, *, formats: Sequence[str] = ("png",),
     except NotFleetResults as exc:
         # imported here: report.sizing draws with pyplot on the Agg backend, which it selects when imported (a
         # notebook that imports fleetsim.report keeps its own backend)
+        from fleetsim.report.parallel_hybrid import is_study_results, make_study_report
         from fleetsim.report.sizing import is_sizing_results, make_sizing_report
 
         if is_sizing_results(Path(out_dir)):
             return make_sizing_report(Path(out_dir), formats=formats, progress=progress)
+        if is_study_results(Path(out_dir)):
+            return make_study_report(Path(out_dir), formats=formats, progress=progress)
         log.info("skipping %s", exc)
         return []
     figdir = Path(out_dir) / "figures"

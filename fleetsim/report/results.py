@@ -33,7 +33,8 @@ class ReportError(FleetsimError):
 
 
 class NotFleetResults(ReportError):
-    """The folder holds results of another kind (the series-hybrid sizing), which this report does not draw."""
+    """The folder holds results of another kind (the series-hybrid sizing, the parallel-hybrid study), which this
+    report does not draw."""
 
 
 @dataclass(frozen=True)
@@ -384,7 +385,8 @@ def load_results(out_dir: Path) -> Results:
     Raises
     ------
     NotFleetResults
-        The folder holds series-hybrid results (``configurations.parquet``) and no ``runs.parquet``.
+        The folder holds series-hybrid results (``configurations.parquet``) or a parallel-hybrid study
+        (``variants.parquet``) and no ``runs.parquet``.
     ReportError
         The folder or ``runs.parquet`` is missing, unreadable, or has no row with status ``ok``.
     """
@@ -396,6 +398,11 @@ def load_results(out_dir: Path) -> Results:
         if (out_dir / "configurations.parquet").exists():
             raise NotFleetResults(
                 f"{out_dir}: series-hybrid sizing results (configurations.parquet, no runs.parquet); "
+                "not fleet results: `fleetsim report` draws their figures (fleetsim.report.make_report)"
+            )
+        if (out_dir / "variants.parquet").exists():
+            raise NotFleetResults(
+                f"{out_dir}: parallel-hybrid study results (variants.parquet, no runs.parquet); "
                 "not fleet results: `fleetsim report` draws their figures (fleetsim.report.make_report)"
             )
         raise ReportError(f"{out_dir}: no runs.parquet here, so no fleet results to report on")

@@ -12,11 +12,7 @@ from __future__ import annotations
 import datetime as dt
 import json
 import math
-import os
-import shutil
-import tempfile
 import time
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -28,7 +24,7 @@ from fleetsim._version import __version__
 from fleetsim.batch.executors import Executor, Task
 from fleetsim.batch.kinds.sizing.planning import SizingPlan
 from fleetsim.batch.kinds.sizing.units import SizingChunk, SizingContext, solve_units
-from fleetsim.batch.outdir import is_results_folder
+from fleetsim.batch.outdir import write_atomically
 from fleetsim.powertrain.series_hybrid.dp import DPResult
 from fleetsim.powertrain.series_hybrid.model import DutyCycle, SeriesHybridConfig
 from fleetsim.powertrain.series_hybrid.sizing import (
@@ -238,33 +234,3 @@ def write_results(plan: SizingPlan, result: SizingResult, best: DPResult | None,
         (tmp / "manifest.json").write_text(json.dumps(manifest, indent=2) + "\n", encoding="utf-8")
 
     write_atomically(plan.out_dir, write, keep_others=plan.force)
-
-
-def write_atomically(out: Path, write: Callable[[Path], None], *, keep_others: bool = False) -> None:
-    """Call ``write(tmp_dir)``, then put ``tmp_dir`` in place of ``out`` (an older fleetsim folder is replaced).
-
-    ``keep_others`` (``--force`` into a folder that is not a results folder): the written files are moved into
-    ``out`` one by one instead, so its other files are left alone.
-    """
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o777 & ~umask)  # mkdtemp makes it private; the result folder is an ordinary one
-    try:
-        write(tmp)
-        if out.is_dir() and keep_others and not is_results_folder(out):
-            for item in sorted(tmp.iterdir()):
-                os.replace(item, out / item.name)
-            tmp.rmdir()
-        elif out.exists():
-            old = out.parent / f".{out.name}.old-{os.getpid()}"
-            out.rename(old)
-            tmp.rename(out)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            tmp.rename(out)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
