@@ -60,3 +60,13 @@ class ExperimentKind:
     name: str
     plan: Callable[[Path, Any, PlanOptions], Any]
     open: Callable[[Any], Session]
+
+
+def refuse_weather_options(options: PlanOptions, kind: str, why: str) -> None:
+    """A kind that runs no weather refuses ``--weather`` and ``--seasons``, naming the option and ``why``."""
+    from fleetsim.exceptions import ConfigError
+
+    for option, value in (("--weather", options.weather), ("--seasons", options.seasons)):
+        if value is not None:
+            raise ConfigError("command line", option, str(value), f"a {kind} experiment has no weather or seasons "
+                              f"({why})")

@@ -41,14 +41,28 @@ import pandas as pd
 
 from fleetsim._version import __version__
 from fleetsim.batch.executors import Executor, Task
-from fleetsim.batch.kinds.base import ExperimentKind, PlanOptions
+from fleetsim.batch.kinds.base import (
+    ExperimentKind,
+    PlanOptions,
+    refuse_weather_options,
+)
 from fleetsim.batch.outdir import check_out_dir, write_atomically
 from fleetsim.config.experiment import resolve_path
 from fleetsim.config.load import read_yaml
 from fleetsim.config.parallel_hybrid import ParallelHybridStudySpec
-from fleetsim.config.prices import PRICES_DIR, PriceBook, load_price_book, price_book_path
+from fleetsim.config.prices import (
+    PRICES_DIR,
+    PriceBook,
+    load_price_book,
+    price_book_path,
+)
 from fleetsim.exceptions import ConfigError, PhysicsError
-from fleetsim.powertrain.parallel_hybrid.study import VariantCost, VariantDesign, design_variant, price_variant
+from fleetsim.powertrain.parallel_hybrid.study import (
+    VariantCost,
+    VariantDesign,
+    design_variant,
+    price_variant,
+)
 from fleetsim.refdata.parallel_hybrid import TractorSet, default_tractors
 
 KIND_NAME = "parallel_hybrid_study"
@@ -182,10 +196,7 @@ def plan(path: Path, spec: ParallelHybridStudySpec, options: PlanOptions) -> Stu
     ConfigError
         Naming the file (or the command line), the field, the value and what is allowed.
     """
-    for option, value in (("--weather", options.weather), ("--seasons", options.seasons)):
-        if value is not None:
-            raise ConfigError("command line", option, str(value),
-                              f"a {KIND_NAME} experiment has no weather or seasons (it runs B2022's duty cycles)")
+    refuse_weather_options(options, KIND_NAME, "it runs B2022's duty cycles")
     data = read_yaml(path)
     book, book_file, prices = _price_book(spec, path)
     tractors = default_tractors()

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from fleetsim.batch.kinds.base import PlanOptions
+from fleetsim.batch.kinds.base import PlanOptions, refuse_weather_options
 from fleetsim.batch.kinds.sizing.units import SizingContext
 from fleetsim.batch.outdir import check_out_dir
 from fleetsim.config.experiment import resolve_path
@@ -181,10 +181,7 @@ def plan(path: Path, spec: SizingExperimentSpec, options: PlanOptions) -> Sizing
     ConfigError
         Naming the file (or the command line), the field, the value and what is allowed.
     """
-    for option, value in (("--weather", options.weather), ("--seasons", options.seasons)):
-        if value is not None:
-            raise ConfigError("command line", option, str(value),
-                              "a series_hybrid_sizing experiment has no weather or seasons (it runs one duty cycle)")
+    refuse_weather_options(options, "series_hybrid_sizing", "it runs one duty cycle")
     data = read_yaml(path)
     _check_spec(spec, data, path)
     params, grid, cycle = _inputs(spec, path)
