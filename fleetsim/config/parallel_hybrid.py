@@ -70,6 +70,9 @@ class ParallelHybridStudySpec(Spec):
     #: a price book: a name of data/prices/ or a YAML file (docs/economics.md)
     prices: Annotated[str, Field(min_length=1)] = "beligoj2022_standard"
     variants: tuple[VariantSpec, ...] = Field(min_length=1)
+    #: the paper-table mode: each operation's fuel and grid energy from B2022's Tables 1 and 3 and the specs from
+    #: Table 4 instead of the simulation, to check the cost layer on its own (its best variants only)
+    paper_table: bool = False
 
     @model_validator(mode="after")
     def _labels(self) -> ParallelHybridStudySpec:

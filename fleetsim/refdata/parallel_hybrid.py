@@ -101,3 +101,31 @@ def read_tractors(path: Path = DEFAULT_TRACTORS_PATH) -> TractorSet:
 def default_tractors() -> TractorSet:
     """The bundled ``data/parallel_hybrid/tractors.yaml``."""
     return read_tractors(DEFAULT_TRACTORS_PATH)
+
+
+DEFAULT_TABLES_PATH: Path = DATA_DIR / "parallel_hybrid" / "b2022_tables.yaml"
+
+
+@dataclass(frozen=True)
+class PaperTables:
+    """B2022's Tables 1, 3 and 4 as printed (``data/parallel_hybrid/b2022_tables.yaml``): per tractor and variant,
+    the Opex change and the grid share of each operation [%], and the best variants' specs and costs."""
+
+    opex_change_pct: dict[str, dict[str, dict[str, float]]]
+    grid_share_pct: dict[str, dict[str, dict[str, float]]]
+    table4: dict[str, dict[str, dict[str, float]]]
+    conventional_engine_kw: dict[str, float]
+
+
+@functools.cache
+def paper_tables(path: Path = DEFAULT_TABLES_PATH) -> PaperTables:
+    """Read B2022's printed tables (a missing section is a DataError naming it)."""
+    try:
+        data = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError) as exc:
+        raise DataError(path, "(file)", str(path), f"cannot be read ({exc})") from None
+    for key in ("table1_opex_change_pct", "table3_grid_share_pct", "table4", "conventional_engine_kw"):
+        if not isinstance(data.get(key), dict):
+            raise DataError(path, f"field '{key}'", data.get(key), "a section of the file is missing")
+    return PaperTables(data["table1_opex_change_pct"], data["table3_grid_share_pct"], data["table4"],
+                       {k: float(v) for k, v in data["conventional_engine_kw"].items()})

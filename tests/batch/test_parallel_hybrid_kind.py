@@ -12,6 +12,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+import yaml
 
 from fleetsim.batch import plan_batch
 from fleetsim.batch.kinds.parallel_hybrid import VariantUnit, battery_chains
@@ -226,3 +227,35 @@ def test_fleetsim_report_redraws_the_maps(study: Path, capsys: pytest.CaptureFix
     assert main(["report", str(study), "--quiet"]) == 0
     assert (study / "figures" / "lcc_map.png").is_file()
     assert str(study / "figures" / "lcc_map.png") in capsys.readouterr().out
+
+
+def test_the_paper_table_mode_reproduces_b2022_table4_capex(tmp_path):
+    """Issue 14's check of the cost layer on its own: with Table 4's printed specs (and Tables 1 and 3 per operation),
+    the hybrid Capex is within 0.5 % of Table 4's (its specs are printed to whole kWh and kW: that rounding moves the
+    Capex by up to ~110 EUR, 0.7 % of the orchard's, 0.3 % of the row crop's)."""
+    from fleetsim.paths import EXPERIMENTS_DIR
+    from fleetsim.refdata.parallel_hybrid import paper_tables
+
+    out = tmp_path / "paper"
+    assert main(["run", str(EXPERIMENTS_DIR / "beligoj2022_paper_table.yaml"), "--out", str(out), "--quiet",
+                 "--no-figures"]) == 0
+    variants = pd.read_parquet(out / "variants.parquet")
+    table4 = paper_tables().table4
+    assert len(variants) == 3
+    for r in variants.itertuples():
+        t4 = table4[r.tractor][r.variant]
+        assert abs(r.capex_eur / t4["capex_eur"] - 1) < 0.005, (r.tractor, r.capex_eur, t4["capex_eur"])
+        assert r.conventional_capex_eur == pytest.approx(t4["conventional_capex_eur"], abs=1.0)
+        assert r.battery_kwh == t4["battery_kwh"] and r.em_rated_kw == t4["em_rated_kw"]
+    assert json.loads((out / "manifest.json").read_text())["paper_table"] is True
+
+
+def test_the_paper_table_mode_refuses_a_variant_the_paper_gives_no_specs_for(tmp_path, capsys):
+    path = tmp_path / "paper.yaml"
+    path.write_text(yaml.safe_dump({"kind": "parallel_hybrid_study", "name": "p", "paper_table": True,
+                                    "variants": [{"tractor": "row_crop_medium", "variant": "R=0.80", "downsizing": 0.8}]}))
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "variants[0].variant" in err and "best variants only" in err
+    assert not out.exists()

@@ -27,6 +27,7 @@ Two columns of ``operations.parquet`` are fleetsim's, not the paper's (docs/para
 
 from __future__ import annotations
 
+import dataclasses
 import datetime as dt
 import hashlib
 import json
@@ -61,9 +62,15 @@ from fleetsim.powertrain.parallel_hybrid.study import (
     VariantCost,
     VariantDesign,
     design_variant,
+    paper_design,
     price_variant,
 )
-from fleetsim.refdata.parallel_hybrid import TractorSet, default_tractors
+from fleetsim.refdata.parallel_hybrid import (
+    PaperTables,
+    TractorSet,
+    default_tractors,
+    paper_tables,
+)
 
 KIND_NAME = "parallel_hybrid_study"
 
@@ -109,6 +116,7 @@ class VariantUnit:
     mode: str
     battery_from: int | None
     motor_per_kw: float
+    downsizing: float | None = None
 
 
 @dataclass(frozen=True)
@@ -117,6 +125,17 @@ class StudyContext:
 
     tractors: TractorSet
     units: tuple[VariantUnit, ...]
+    #: the paper-table mode (``paper_table: true``): B2022's printed tables instead of the simulation, with the
+    #: diesel and electricity prices its per-operation split needs
+    paper: PaperTables | None = None
+    diesel_per_l: float = 0.0
+    electricity_per_kwh: float = 0.0
+
+    def conventional_engine_kw(self, tractor: str) -> float:
+        """The conventional tractor's engine [kW]: its rated power, or Table 4's in the paper-table mode."""
+        if self.paper is not None:
+            return self.paper.conventional_engine_kw[tractor]
+        return self.tractors.tractors[tractor].rated_kw
 
 
 @dataclass(frozen=True)
@@ -183,7 +202,7 @@ def _units(spec: ParallelHybridStudySpec, tractors: TractorSet, book: dict[str, 
                               f"(0 < engine_kw ≤ {rated:g}, or downsizing R in (0, 1])")
         source = None if v.battery_from is None else index[(v.tractor, v.battery_from)]
         motor = v.motor_per_kw if v.motor_per_kw is not None else book[PRICE_ENTRIES["motor_per_kw"]]
-        units.append(VariantUnit(v.tractor, v.variant, engine, v.mode, source, float(motor)))
+        units.append(VariantUnit(v.tractor, v.variant, engine, v.mode, source, float(motor), v.downsizing))
         index[(v.tractor, v.variant)] = i
     return tuple(units)
 
@@ -201,6 +220,13 @@ def plan(path: Path, spec: ParallelHybridStudySpec, options: PlanOptions) -> Stu
     book, book_file, prices = _price_book(spec, path)
     tractors = default_tractors()
     units = _units(spec, tractors, prices, path)
+    paper = paper_tables() if spec.paper_table else None
+    if paper is not None:
+        for i, u in enumerate(units):
+            if u.variant not in paper.table4.get(u.tractor, {}):
+                printed = "; ".join(f"{t}: {', '.join(v)}" for t, v in paper.table4.items())
+                raise ConfigError(path, f"variants[{i}].variant", u.variant, "paper_table takes the specs of B2022 "
+                                  f"Table 4, which prints its best variants only ({printed})")
     payload = {"file": data, "prices": book.model_dump(mode="json")}
     digest = hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()[:16]
     if options.out is not None:
@@ -208,8 +234,8 @@ def plan(path: Path, spec: ParallelHybridStudySpec, options: PlanOptions) -> Stu
     else:
         out_dir = Path(spec.out) if spec.out else Path("results") / spec.name
     check_out_dir(out_dir, force=options.force, file=path if options.out is None else "command line")
-    return StudyPlan(path, spec, book, book_file, prices, digest, out_dir, StudyContext(tractors, units),
-                     options.force)
+    context = StudyContext(tractors, units, paper, prices["energy.diesel_per_l"], prices["energy.electricity_per_kwh"])
+    return StudyPlan(path, spec, book, book_file, prices, digest, out_dir, context, options.force)
 
 
 # ------------------------------------------------------------------------------------------------------ the units
@@ -228,6 +254,13 @@ def design_units(ctx: StudyContext, orders: Sequence[int]) -> StudyChunk:
     for order in orders:
         u = ctx.units[order]
         battery = None if u.battery_from is None else done[u.battery_from].battery_kwh
+        if ctx.paper is not None:  # B2022's printed tables instead of the simulation
+            design = paper_design(ctx.tractors, ctx.paper, u.tractor, u.variant, ctx.diesel_per_l,
+                                  ctx.electricity_per_kwh)
+            engine = (u.downsizing * ctx.conventional_engine_kw(u.tractor) if u.downsizing is not None
+                      else u.engine_kw)
+            done[order] = dataclasses.replace(design, engine_kw=engine)
+            continue
         try:
             done[order] = design_variant(ctx.tractors, u.tractor, u.variant, u.engine_kw, u.mode, battery_kwh=battery)
         except PhysicsError as exc:  # e.g. a purely electric operation on too small a battery: say which variant
@@ -315,7 +348,10 @@ class StudySession:
             (tmp / "manifest.json").write_text(json.dumps(manifest, indent=2) + "\n", encoding="utf-8")
 
         write_atomically(plan.out_dir, write, keep_others=plan.force)
-        return StudyOutcome(plan.out_dir, status, self.n_total, n_run, wall, variants, format_table4(variants),
+        table = format_table4(variants)
+        if plan.context.paper is not None:
+            table += "\n" + paper_comparison(variants, plan.context.paper)
+        return StudyOutcome(plan.out_dir, status, self.n_total, n_run, wall, variants, table,
                             manifest)
 
     def close(self) -> None:
@@ -332,8 +368,7 @@ def price_study_variant(plan: StudyPlan, unit: VariantUnit, design: VariantDesig
     """:func:`price_variant` with the book's prices and the variant's machine price."""
     kwargs = {key: plan.prices[entry] for key, entry in PRICE_ENTRIES.items()}
     kwargs["motor_per_kw"] = unit.motor_per_kw
-    rated_kw = plan.context.tractors.tractors[unit.tractor].rated_kw
-    return price_variant(design, rated_kw, **kwargs)
+    return price_variant(design, plan.context.conventional_engine_kw(unit.tractor), **kwargs)
 
 
 def variants_frame(units: Sequence[VariantUnit], designs: Sequence[VariantDesign],
@@ -390,11 +425,12 @@ def _manifest(plan: StudyPlan, ex: Executor, started: dt.datetime, wall_s: float
         "file": str(plan.path),
         "config_hash": plan.config_hash,
         "price_book": plan.book.name,
+        "paper_table": plan.spec.paper_table,
         "price_book_file": str(plan.book_file),
         "currency": plan.book.currency,
         "price_year": plan.book.price_year,
         "prices": prices,
-        "tractors": {t: {"rated_kw": tractors[t].rated_kw, "hours_per_year": tractors[t].hours_per_year}
+        "tractors": {t: {"rated_kw": plan.context.conventional_engine_kw(t), "hours_per_year": tractors[t].hours_per_year}
                      for t in used},
         "variants": [{"tractor": u.tractor, "variant": u.variant, "mode": u.mode, "engine_kw": u.engine_kw,
                       "battery_from": None if u.battery_from is None else plan.context.units[u.battery_from].variant,
@@ -429,6 +465,18 @@ def format_table4(variants: pd.DataFrame) -> str:
     lines = ["  ".join(c.ljust(w) if k < left else c.rjust(w) for k, (c, w) in enumerate(zip(row, widths)))
              for row in rows]
     lines.insert(1, "  ".join("-" * w for w in widths))
+    return "\n".join(lines)
+
+
+def paper_comparison(variants: pd.DataFrame, paper: PaperTables) -> str:
+    """The paper-table mode's check: each variant's Capex, Opex and payback beside B2022 Table 4's."""
+    lines = ["B2022 Table 4 (the paper-table mode prices the paper's own specs and per-operation figures):"]
+    for r in variants.itertuples():
+        t4 = paper.table4[r.tractor][r.variant]
+        lines.append(f"  {r.tractor} {r.variant}: Capex {_thousands(t4['capex_eur'])} "
+                     f"({100 * (r.capex_eur / t4['capex_eur'] - 1):+.2f} %), Opex {_thousands(t4['opex_eur_per_year'])} "
+                     f"({100 * (r.opex_eur_per_year / t4['opex_eur_per_year'] - 1):+.2f} %), PBT {t4['payback_years']:g} y "
+                     f"(here {r.payback_years:.1f} y)")
     return "\n".join(lines)
 
 

@@ -17,6 +17,7 @@ compared elements, Opex, the LCC of Eq. 7, the payback against the conventional 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,7 +35,7 @@ from fleetsim.powertrain.parallel_hybrid.sizing import (
     machine_rating_nm,
     min_capacity_threshold,
 )
-from fleetsim.refdata.parallel_hybrid import TractorSet
+from fleetsim.refdata.parallel_hybrid import PaperTables, TractorSet
 
 #: The orchard's operations that run with electric assistance (k_H < 1) and purely electric, per mode (§V-C).
 ASSISTED = {"max_electric": ("atomizer", "grape harvester"), "mix": ("atomizer", "grape harvester")}
@@ -171,3 +172,42 @@ def price_variant(design: VariantDesign, rated_kw: float, *, engine_per_kw: floa
     return VariantCost(capex, conv_capex, opex, conv_opex, float(life_cycle_cost(capex, opex, discount_rate, years)),
                        float(life_cycle_cost(conv_capex, conv_opex, discount_rate, years)),
                        float(payback_years(capex, opex, conv_capex, conv_opex, discount_rate)), co2, conv_co2)
+
+
+#: The paper-table mode's electric chain from the grid to the shaft: charger × machine and converter (§IV-B).
+GRID_TO_SHAFT = CHARGER_EFFICIENCY * 0.85
+
+
+def paper_design(tractors: TractorSet, tables: PaperTables, tractor_name: str, variant: str,
+                 diesel_per_l: float, electricity_per_kwh: float) -> VariantDesign:
+    """The ``--paper-table`` mode: a variant as B2022 prints it, so that the cost layer can be checked on its own.
+
+    - The specs are Table 4's (its best variants only): the battery, the machine's peak and rated power, the
+      converter on the peak power; the engine is 55 kW (orchard) or R × the conventional engine of Table 4.
+    - Each operation's cost per hour is the conventional one × (1 + Table 1's change); its grid energy is Table 3's
+      share of the operation's useful work (its mean power, §III) ÷ the grid-to-shaft chain (0.95 × 0.85), and the
+      rest of its cost is diesel. The conventional fuel per hour per operation is fleetsim's calibrated model's
+      (B2022 does not print it; the mix is calibrated to Table 4's conventional Opex).
+    """
+    spec = tables.table4.get(tractor_name, {}).get(variant)
+    if spec is None:
+        printed = {t: list(v) for t, v in tables.table4.items()}
+        raise ValueError(f"the paper prints the specs of its best variants only ({printed}), not "
+                         f"{tractor_name} {variant}")
+    tractor = tractors.tractors[tractor_name]
+    cycles = tractor_cycles(tractors, tractor_name)
+    eta = calibrated_efficiency(tractor, cycles, tractors)
+    conventional = Engine(tractor.rated_kw, tractor.rated_speed_rpm * RPM_TO_RAD_S, 1.0, eta)
+    conv_engine = tables.conventional_engine_kw[tractor_name]
+    engine_kw = 55.0 if tractor_name == "orchard" else float(variant.split("=")[1]) * conv_engine
+    ops = []
+    for cyc, op, share in zip(cycles, tractor.operations, tractor.shares, strict=True):
+        conv = simulate_cycle(cyc.t_req_nm, cyc.speed_rad_s, cyc.dt_s, conventional, capacity_kwh=1.0)
+        conv_l_per_h = conv.fuel_l / (cyc.duration_s / 3600.0)
+        cost_per_h = conv_l_per_h * diesel_per_l * (1.0 + tables.opex_change_pct[tractor_name][variant][op.name] / 100.0)
+        grid = tables.grid_share_pct[tractor_name][variant][op.name] / 100.0 * op.mean_kw / GRID_TO_SHAFT
+        fuel = (cost_per_h - grid * electricity_per_kwh) / diesel_per_l
+        ops.append(OperationResult(op.name, share, math.nan, math.nan, False, fuel, grid, conv_l_per_h))
+    return VariantDesign(tractor_name, variant, engine_kw, float(spec["battery_kwh"]), float(spec["em_rated_kw"]),
+                         float(spec["em_peak_kw"]), math.nan, math.nan, float(spec["em_peak_kw"]),
+                         tractor.hours_per_year, tuple(ops))
