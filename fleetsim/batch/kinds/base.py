@@ -70,3 +70,27 @@ def refuse_weather_options(options: PlanOptions, kind: str, why: str) -> None:
         if value is not None:
             raise ConfigError("command line", option, str(value), f"a {kind} experiment has no weather or seasons "
                               f"({why})")
+
+
+class WholeRunSession:
+    """What the sessions of kinds that write their folder whole at the end share (the series-hybrid sizing, the
+    parallel-hybrid study): the plan's context and its units, no store to close, and the rule that a run missing a
+    unit (a chunk failed: its error goes on up) writes nothing. A subclass has a ``plan`` with a ``context`` that
+    has ``units``."""
+
+    plan: Any
+
+    @property
+    def context(self) -> Any:
+        return self.plan.context
+
+    @property
+    def n_total(self) -> int:
+        return len(self.plan.context.units)
+
+    def settled(self, status: str, n_have: int) -> str:
+        """``status``, or 'incomplete' when a complete run has fewer than every unit's result."""
+        return "incomplete" if status == "complete" and n_have < self.n_total else status
+
+    def close(self) -> None:
+        return

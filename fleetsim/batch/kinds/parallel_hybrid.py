@@ -45,6 +45,7 @@ from fleetsim.batch.executors import Executor, Task
 from fleetsim.batch.kinds.base import (
     ExperimentKind,
     PlanOptions,
+    WholeRunSession,
     refuse_weather_options,
 )
 from fleetsim.batch.outdir import check_out_dir, write_atomically
@@ -298,7 +299,7 @@ class StudyOutcome:
 
 
 @dataclass
-class StudySession:
+class StudySession(WholeRunSession):
     """One run of a study plan: the designs as they arrive, by unit number."""
 
     plan: StudyPlan
@@ -312,14 +313,6 @@ class StudySession:
         return design_units
 
     @property
-    def context(self) -> StudyContext:
-        return self.plan.context
-
-    @property
-    def n_total(self) -> int:
-        return len(self.plan.context.units)
-
-    @property
     def label(self) -> str:
         return f"{self.plan.name}: variants"
 
@@ -331,8 +324,7 @@ class StudySession:
 
     def finish(self, ex: Executor, started: dt.datetime, t0: float, status: str, n_run: int) -> StudyOutcome:
         plan = self.plan
-        if status == "complete" and len(self.designs) < self.n_total:
-            status = "incomplete"  # a chunk failed: its error goes on up, nothing is written
+        status = self.settled(status, len(self.designs))
         if status != "complete":
             return StudyOutcome(plan.out_dir, status, self.n_total, n_run, time.perf_counter() - t0)
         designs = [self.designs[i] for i in range(self.n_total)]
@@ -353,9 +345,6 @@ class StudySession:
             table += "\n" + paper_comparison(variants, plan.context.paper)
         return StudyOutcome(plan.out_dir, status, self.n_total, n_run, wall, variants, table,
                             manifest)
-
-    def close(self) -> None:
-        pass
 
 
 def open_session(plan: StudyPlan) -> StudySession:

@@ -20,7 +20,11 @@ the picklable task), ``finish`` (the session: assembling the rows, writing the t
 from __future__ import annotations
 
 from fleetsim.batch.kinds.base import ExperimentKind
-from fleetsim.batch.kinds.sizing.finish import SizingOutcome, SizingSession, open_session
+from fleetsim.batch.kinds.sizing.finish import (
+    SizingOutcome,
+    SizingSession,
+    open_session,
+)
 from fleetsim.batch.kinds.sizing.planning import SizingPlan, plan
 
 KIND = ExperimentKind("series_hybrid_sizing", plan, open_session)

@@ -22,8 +22,9 @@ import pandas as pd
 
 from fleetsim._version import __version__
 from fleetsim.batch.executors import Executor, Task
+from fleetsim.batch.kinds.base import WholeRunSession
 from fleetsim.batch.kinds.sizing.planning import SizingPlan
-from fleetsim.batch.kinds.sizing.units import SizingChunk, SizingContext, solve_units
+from fleetsim.batch.kinds.sizing.units import SizingChunk, solve_units
 from fleetsim.batch.outdir import write_atomically
 from fleetsim.powertrain.series_hybrid.dp import DPResult
 from fleetsim.powertrain.series_hybrid.model import DutyCycle, SeriesHybridConfig
@@ -54,7 +55,7 @@ class SizingOutcome:
 
 
 @dataclass
-class SizingSession:
+class SizingSession(WholeRunSession):
     """One run of a sizing plan: the DP outcomes as they arrive, by unit number."""
 
     plan: SizingPlan
@@ -68,14 +69,6 @@ class SizingSession:
         return solve_units
 
     @property
-    def context(self) -> SizingContext:
-        return self.plan.context
-
-    @property
-    def n_total(self) -> int:
-        return len(self.plan.context.units)
-
-    @property
     def label(self) -> str:
         return f"{self.plan.name}: configurations"
 
@@ -87,8 +80,7 @@ class SizingSession:
 
     def finish(self, ex: Executor, started: dt.datetime, t0: float, status: str, n_run: int) -> SizingOutcome:
         plan = self.plan
-        if status == "complete" and len(self.solved) < self.n_total:
-            status = "incomplete"  # a chunk failed: its error goes on up, the search is not assembled
+        status = self.settled(status, len(self.solved))
         if status != "complete":  # nothing is kept of an interrupted or failed search
             return SizingOutcome(plan.out_dir, status, self.n_total, n_run, time.perf_counter() - t0, {})
         result, best, sweep_rows = self._results()
@@ -97,9 +89,6 @@ class SizingSession:
         manifest = _manifest(plan, result, ex, started, wall)
         write_results(plan, result, best, sweep_rows, summary, manifest)
         return SizingOutcome(plan.out_dir, status, self.n_total, n_run, wall, summary, manifest)
-
-    def close(self) -> None:
-        pass
 
     def _controls(self, variant: int) -> dict[SeriesHybridConfig, DailyControl]:
         units = self.plan.context.units

@@ -11,7 +11,11 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from fleetsim.powertrain.series_hybrid.model import DutyCycle, SeriesHybridConfig, SeriesHybridParameters
+from fleetsim.powertrain.series_hybrid.model import (
+    DutyCycle,
+    SeriesHybridConfig,
+    SeriesHybridParameters,
+)
 from fleetsim.powertrain.series_hybrid.sizing import DailyControl, solve_configuration
 
 
