@@ -21,7 +21,8 @@ from fleetsim.economics import (
     annuity_factor,
     battery_replacements,
     co2_kg,
-    infrastructure_cost,
+    piecewise_per_kw,
+    purchase_price,
     repair_factor_hybrid,
     repair_maintenance_cost,
     resale_value,
@@ -62,25 +63,33 @@ def check_prices(book: PriceBook, systems: Sequence[SystemSpec], file: Any) -> N
 
 
 def purchase_price_eur(system: SystemSpec, book: PriceBook) -> float:
-    """One vehicle's price C_0 (A2024 Eq. 30 without financing), from the book's component prices on the rated
-    power P_R = P_V / η_t: a battery tractor's motor, battery and glider; a diesel's engine and glider; a series
-    hybrid's engine, its generator and traction motor (motor price), battery and glider."""
+    """One vehicle's price C_0 (A2024 Eq. 30 without financing, :func:`fleetsim.economics.purchase_price`), from
+    the book's component prices, with the glider on the rated power P_R = P_V / η_t: a battery tractor's motor on
+    P_R and its battery; a diesel's engine on P_R; a series hybrid's engine on its ICE kW, the motor price on its
+    generator and traction motor, its battery."""
     v = system.vehicles
     price = book.value
     rated_kw = v.power_kw / v.transmission_efficiency
-    glider = price("components.glider_per_kw") * rated_kw
     if v.powertrain == "battery_electric":
-        assert v.battery is not None
-        parts = price("components.electric_motor_per_kw") * rated_kw + price("components.battery_per_kwh") * v.battery.rated_kwh
+        engine_kw, motor_kw = 0.0, rated_kw
     elif v.powertrain == "diesel":
-        parts = price("components.engine_per_kw") * rated_kw
+        engine_kw, motor_kw = rated_kw, 0.0
     else:
-        h = v.hybrid
-        assert h is not None
-        parts = (price("components.engine_per_kw") * h.ice_kw
-                 + price("components.electric_motor_per_kw") * (h.generator_kw + h.em_kw)
-                 + price("components.battery_per_kwh") * h.battery_kwh)
-    return (1.0 + price("finance.sales_tax")) * (parts + glider)
+        assert v.hybrid is not None
+        engine_kw, motor_kw = v.hybrid.ice_kw, v.hybrid.generator_kw + v.hybrid.em_kw
+    tax = price("finance.sales_tax")
+    parts = float(purchase_price(engine_kw, motor_kw, battery_kwh(system), engine_per_kw=_or_zero(book, "components.engine_per_kw"),
+                                 motor_per_kw=_or_zero(book, "components.electric_motor_per_kw"),
+                                 battery_per_kwh=_or_zero(book, "components.battery_per_kwh"), glider_per_kw=0.0,
+                                 sales_tax=tax))
+    return parts + (1.0 + tax) * price("components.glider_per_kw") * rated_kw
+
+
+def _or_zero(book: PriceBook, path: str) -> float:
+    """A component price the vehicle may not have (a diesel's battery): 0 where the book lacks it (the prices a
+    system does need were checked by :func:`check_prices`)."""
+    entry = getattr(getattr(book, path.split(".")[0]), path.split(".")[1])
+    return entry.value if entry is not None else 0.0
 
 
 def battery_kwh(system: SystemSpec) -> float:
@@ -162,8 +171,9 @@ def scenario_cost(farm: FarmSpec, system: SystemSpec, book: PriceBook, run: RunR
         if n_c and p_c:
             charger = book.entry("infrastructure.charger")
             upgrade = book.entry("infrastructure.grid_upgrade")
-            per_charger = float(infrastructure_cost(p_c, charger.points_kw, charger.per_kw, [0.0, 1.0], [0.0, 0.0]))
-            grid = float(infrastructure_cost(n_c * p_c, [0.0, 1.0], [0.0, 0.0], upgrade.points_kw, upgrade.per_kw))
+            # Eq. 31's two terms on their own powers: each charger at its power, the grid connection at all of them
+            per_charger = float(piecewise_per_kw(p_c, charger.points_kw, charger.per_kw)) * p_c
+            grid = float(piecewise_per_kw(n_c * p_c, upgrade.points_kw, upgrade.per_kw)) * n_c * p_c
             capital += (n_c * per_charger + grid) * annuity
 
     # energy: the season's grid electricity and diesel, with lubricant as a share of the diesel (A2024 §III-D)

@@ -157,7 +157,8 @@ def run_chunk(ctx: BatchContext, orders: Sequence[int]) -> ChunkResult:
         except Exception as exc:  # noqa: BLE001 - any failure of one scenario-year is recorded, the batch goes on
             log.info("scenario-year %s failed: %s", sc.key, exc)
             runs.append(RunRecord.failed(f"{type(exc).__name__}: {exc}"))
-            costs.append(failed_cost())
+            if ctx.prices is not None:
+                costs.append(failed_cost())
             n_error += 1
         else:
             runs.append(res.run)

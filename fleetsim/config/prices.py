@@ -183,3 +183,27 @@ def load_price_book(name_or_path: str | Path) -> PriceBook:
     """
     path = price_book_path(name_or_path)
     return validate(PriceBook, read_yaml(path), path)
+
+
+def experiment_price_book(name: str, experiment_file: Path, field: str = "prices") -> tuple[PriceBook, Path]:
+    """The price book an experiment names in ``field``: a bundled book's name, or a YAML file (relative to the
+    working folder, the experiment file or the repository). Returns the book and its file.
+
+    Raises
+    ------
+    ConfigError
+        Naming the experiment file, ``field`` and the bundled books when there is no such book; the book's own
+        errors (a bad price, a missing source) name the book's file.
+    """
+    from fleetsim.config.experiment import resolve_path
+
+    where = resolve_path(name, experiment_file, must_exist=False) if name.endswith((".yaml", ".yml")) else Path(name)
+    try:
+        book = load_price_book(where)
+    except ConfigError as err:
+        if err.field == "(file)":
+            bundled = ", ".join(sorted(p.stem for p in PRICES_DIR.glob("*.yaml")))
+            raise ConfigError(experiment_file, field, name, f"no such price book (a name of data/prices/, one of "
+                              f"{bundled}, or a YAML file)") from None
+        raise
+    return book, price_book_path(where)

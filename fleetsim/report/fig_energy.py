@@ -2,20 +2,19 @@
 
 from __future__ import annotations
 
-
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 from matplotlib.ticker import FuncFormatter
 
 from fleetsim.report.results import Results
-from fleetsim.report.tables import (
-    season_means,
-    spread,
-)
 from fleetsim.report.style import (
     common_notes,
     note,
+)
+from fleetsim.report.tables import (
+    season_means,
+    spread,
 )
 
 

@@ -9,15 +9,6 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from fleetsim.report.results import Results
-from fleetsim.report.tables import (
-    ACTIVE_STATES,
-    IDLE_STATE,
-    SPRING_DATES,
-    SPRING_TARGET_DAYS,
-    days_after_start,
-    season_means,
-    spring_done_share,
-)
 from fleetsim.report.style import (
     GOLDEN,
     STATE_COLOURS,
@@ -26,6 +17,15 @@ from fleetsim.report.style import (
     common_notes,
     note,
     system_colour,
+)
+from fleetsim.report.tables import (
+    ACTIVE_STATES,
+    IDLE_STATE,
+    SPRING_DATES,
+    SPRING_TARGET_DAYS,
+    days_after_start,
+    season_means,
+    spring_done_share,
 )
 
 

@@ -11,13 +11,6 @@ from matplotlib import colormaps
 from matplotlib.figure import Figure
 
 from fleetsim.report.results import Results
-from fleetsim.report.tables import (
-    reference_rows,
-    season_means,
-    step_gains,
-    sweep_rows,
-    sweep_stats,
-)
 from fleetsim.report.style import (
     PANEL_PRIORITY,
     REF_GREYS,
@@ -33,6 +26,13 @@ from fleetsim.report.style import (
     sorted_values,
     system_colour,
     value_label,
+)
+from fleetsim.report.tables import (
+    reference_rows,
+    season_means,
+    step_gains,
+    sweep_rows,
+    sweep_stats,
 )
 
 

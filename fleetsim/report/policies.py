@@ -42,7 +42,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from fleetsim.report.results import Results
+from fleetsim.report.results import Results, per_results
 
 log = logging.getLogger(__name__)
 
@@ -149,6 +149,7 @@ def _pair(variant: pd.DataFrame, reference: pd.DataFrame, keys: list[str]) -> pd
                                          suffixes=("", "_ref"))
 
 
+@per_results
 def policy_table(res: Results) -> pd.DataFrame:
     """One row per system, policy path and variant value: the paired differences of :data:`METRICS` against the
     study's policy (``d_<metric>_mean``, ``_median``, ``_lo``, ``_hi``), the number of pairs, and the completion

@@ -8,6 +8,7 @@ comes from ``manifest.json`` when the batch runner wrote it there, and is otherw
 
 from __future__ import annotations
 
+import functools
 import json
 import logging
 from dataclasses import dataclass, field
@@ -425,3 +426,17 @@ def load_results(out_dir: Path) -> Results:
     base, source = _base_points(runs, swept, systems, mode, manifest)
     return Results(out_dir, runs, manifest, experiment, systems, swept, mode, applying, base, source,
                    _manifest_compare(manifest), _manifest_supplies(manifest))
+
+
+def per_results(fn):
+    """Memoise a table function ``fn(res)`` for the last :class:`Results` it was given (a report writes a table and
+    then draws figures from it: computed once). Returns a copy, so a caller may change what it gets."""
+    last: list = []
+
+    @functools.wraps(fn)
+    def table(res: Results):
+        if not last or last[0] is not res:
+            last[:] = [res, fn(res)]
+        return last[1].copy()
+
+    return table

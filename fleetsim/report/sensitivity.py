@@ -23,7 +23,7 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from fleetsim.config.analysis import AnalysisSpec, analysis_sample, sample_values
-from fleetsim.report.results import Results
+from fleetsim.report.results import Results, per_results
 
 
 def analysis_spec(res: Results) -> AnalysisSpec | None:
@@ -48,12 +48,14 @@ def morris_indices(problem: dict[str, Any], x: np.ndarray, y: np.ndarray, levels
     return {k: np.asarray(out[k]) for k in ("mu_star", "mu_star_conf", "mu", "sigma")}
 
 
-def row_outputs(res: Results, spec: AnalysisSpec, system: str, output: str) -> np.ndarray:
-    """Per sample row, the mean of ``output`` over the system's runs at that row's values (NaN when none)."""
+def row_outputs(res: Results, spec: AnalysisSpec, system: str, output: str,
+                sample: np.ndarray | None = None) -> np.ndarray:
+    """Per sample row, the mean of ``output`` over the system's runs at that row's values (NaN when none);
+    ``sample``: the spec's sample when the caller has drawn it already."""
     runs = res.ok[res.ok["system"] == system]
     applying = [p for p in spec.parameters if p in runs.columns and runs[p].notna().any()]
     means = runs.groupby(applying, dropna=False)[output].mean() if applying else None
-    sample = analysis_sample(spec)
+    sample = analysis_sample(spec) if sample is None else sample
     out = np.full(len(sample), np.nan)
     for i, row in enumerate(sample):
         values = dict(sample_values(spec, row))
@@ -65,6 +67,7 @@ def row_outputs(res: Results, spec: AnalysisSpec, system: str, output: str) -> n
     return out
 
 
+@per_results
 def sensitivity_table(res: Results) -> pd.DataFrame:
     """One row per system, output metric and parameter: the indices of the method (empty without an analysis, or
     for an output that is undefined at some sample row)."""
@@ -78,7 +81,7 @@ def sensitivity_table(res: Results) -> pd.DataFrame:
         for output in spec.outputs:
             if output not in res.ok.columns:
                 continue
-            y = row_outputs(res, spec, system, output)
+            y = row_outputs(res, spec, system, output, x)
             if not np.all(np.isfinite(y)):  # (the indices need every row: this output is left out)
                 continue
             if spec.method == "sobol":

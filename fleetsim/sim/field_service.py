@@ -5,14 +5,14 @@ k E_road(n)) / P_field with k = 2 from the farm, 1 at the field (L2020 Eq. 14 wi
 its end the tractor stays at the field and its battery is swapped there (:meth:`Supply.replenish`); it goes on
 with the same field-task without a road trip, and drives home when it cannot: its task is done or on another
 field, the soil is not workable, the schedule's gate is closed, or no work is left. The methods are those of
-:class:`fleetsim.sim.tractor.Tractor` (a mixin, like :mod:`fleetsim.sim.carry_over`); they use its state.
+:class:`fleetsim.sim.tractor.Tractor` (a mixin, like :mod:`fleetsim.sim.carry_over`); they use its state
+(and its ``_check_stranded``).
 """
 
 from __future__ import annotations
 
 import simpy
 
-from fleetsim.exceptions import InvariantError
 from fleetsim.physics.road import RoadTrip
 from fleetsim.sim.ledger import FIELD_WORK, TRANSPORT
 
@@ -89,9 +89,3 @@ class FieldServiceRuns:
         self.at_field = task.defn.field_n
         self.field_request = request
         self._check_stranded()
-
-    def _check_stranded(self) -> None:
-        """A store below zero means the vehicle ran out on the way (round-off allowed)."""
-        if self.store.battery_kwh < -1e-9:
-            raise InvariantError(f"vehicle {self.id} has {self.store.battery_kwh:.6g} kWh left: it ran out of "
-                                 "energy before reaching the farm or its swap (a stranded vehicle)")

@@ -9,9 +9,9 @@ tidy records.
 from __future__ import annotations
 
 import math
-from heapq import heappush
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from heapq import heappush
 from typing import Any
 
 import numpy as np
@@ -25,10 +25,10 @@ from fleetsim.inputs.fieldwork import field_operations
 from fleetsim.inputs.road import road_trips
 from fleetsim.inputs.soil import SPRING_HOURS, SeasonSoil, season_soil
 from fleetsim.physics.battery import capacity_factor, coefficients_for
+from fleetsim.physics.energy import field_run_time_h
 from fleetsim.physics.road import authors_road_speed_kmh
 from fleetsim.powertrain import make_powertrain
 from fleetsim.records import RunRecord, TaskRecord, VehicleRecord
-from fleetsim.physics.energy import field_run_time_h
 from fleetsim.sim.charging import make_charging_policy, store_vehicle
 from fleetsim.sim.dispatch import Period, make_dispatch
 from fleetsim.sim.ledger import STATES, Ledger

@@ -21,8 +21,6 @@ import simpy
 from fleetsim.physics.fieldwork import FieldOperation
 from fleetsim.physics.workability import Workability
 
-
-
 #: Remaining area below this fraction of the task's area counts as done (float round-off of rate × time).
 AREA_EPS_FRACTION = 1e-9
 

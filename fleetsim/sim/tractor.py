@@ -318,9 +318,15 @@ class Tractor(CarryOverRuns, FieldServiceRuns):
             self._run = None
             self._book_field_work(task, rate, worked_h)
         self._book_road(2.0 * trip.wheel_energy_kwh)
-        if self._plan_run is not None and self.store.battery_kwh < -STRANDED_KWH:
-            raise InvariantError(f"vehicle {self.id} came home with {self.store.battery_kwh:.6g} kWh: its run on "
-                                 f"field {task.defn.field_n} spent more than its store (a stranded vehicle)")
+        if self._plan_run is not None:  # (a policy planned the run: check it left the store above zero)
+            self._check_stranded()
+
+    def _check_stranded(self) -> None:
+        """A store below zero (beyond round-off) means the vehicle ran out of energy on its way home or to its
+        swap: an InvariantError."""
+        if self.store.battery_kwh < -STRANDED_KWH:
+            raise InvariantError(f"vehicle {self.id} has {self.store.battery_kwh:.6g} kWh left: it ran out of "
+                                 "energy before reaching the farm or its swap (a stranded vehicle)")
 
     def _planned_run_h(self, task, trip: RoadTrip, run_h: float, cap_h: float, now_h: float) -> float:
         """The charging policy's run in place of ``run_h`` (:meth:`QueueAwareCharging.plan_run`), checked: never

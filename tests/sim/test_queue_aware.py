@@ -62,7 +62,8 @@ def test_a_vehicle_that_would_queue_briefly_works_into_its_reserve(always_workab
     assert queue1[2] - queue1[1] == pytest.approx(session0[2] - session0[1] - HELD_KWH * CHAIN / field_kw)
     study = _run(_pair(500, "proportional"), always_workable, dry_season)
     assert result.run["charge_queue_days"] < study.run["charge_queue_days"]
-    # the store never goes below the widened window's bottom (the tractor raises on a vehicle home below zero)
+    # (the tractor itself raises on a planned run beyond Eq. 14 on the whole store and on a vehicle home below
+    # zero, so the run completing is that check; here: both vehicles drew from their batteries)
     assert all(v["battery_drawn_kwh"] > 0 for v in result.vehicles)
 
 

@@ -52,11 +52,10 @@ from fleetsim.config.experiment import (
     expand_points,
     load_experiment,
     point_model,
-    resolve_path,
     swept_paths,
 )
 from fleetsim.config.model import profile_name
-from fleetsim.config.prices import PRICES_DIR, PriceBook, load_price_book
+from fleetsim.config.prices import PriceBook, experiment_price_book
 from fleetsim.exceptions import ConfigError
 
 log = logging.getLogger(__name__)
@@ -113,15 +112,7 @@ def experiment_prices(exp: Experiment, points: Sequence[SweepPoint]) -> PriceBoo
     """The experiment's price book (``prices:``), checked for every price its systems' costs need."""
     if exp.spec.prices is None:
         return None
-    try:
-        name = exp.spec.prices
-        book = load_price_book(resolve_path(name, exp.path) if name.endswith((".yaml", ".yml")) else name)
-    except ConfigError as err:
-        if err.field == "(file)":
-            raise ConfigError(exp.path, "prices", exp.spec.prices, "no such price book (a name of data/prices/, "
-                              f"one of {', '.join(sorted(p.stem for p in PRICES_DIR.glob('*.yaml')))}, or a "
-                              "YAML file)") from None
-        raise
+    book, _file = experiment_price_book(exp.spec.prices, exp.path)
     check_prices(book, [p.system for p in points], exp.path)
     return book
 

@@ -49,15 +49,9 @@ from fleetsim.batch.kinds.base import (
     refuse_weather_options,
 )
 from fleetsim.batch.outdir import check_out_dir, write_atomically
-from fleetsim.config.experiment import resolve_path
 from fleetsim.config.load import read_yaml
 from fleetsim.config.parallel_hybrid import ParallelHybridStudySpec
-from fleetsim.config.prices import (
-    PRICES_DIR,
-    PriceBook,
-    load_price_book,
-    price_book_path,
-)
+from fleetsim.config.prices import PriceBook, experiment_price_book
 from fleetsim.exceptions import ConfigError, PhysicsError
 from fleetsim.powertrain.parallel_hybrid.study import (
     VariantCost,
@@ -166,15 +160,7 @@ class StudyPlan:
 def _price_book(spec: ParallelHybridStudySpec, path: Path) -> tuple[PriceBook, Path, dict[str, float]]:
     """The book of ``prices:`` and the numbers the study takes from it; a missing book or entry names ``prices``."""
     name = spec.prices
-    where = resolve_path(name, path, must_exist=False) if name.endswith((".yaml", ".yml")) else Path(name)
-    try:
-        book = load_price_book(where)
-    except ConfigError as err:
-        if err.field == "(file)":
-            bundled = ", ".join(sorted(p.stem for p in PRICES_DIR.glob("*.yaml")))
-            raise ConfigError(path, "prices", name, f"no such price book (a name of data/prices/, one of {bundled}, "
-                              "or a YAML file)") from None
-        raise
+    book, book_file = experiment_price_book(name, path)
     if book.currency != "EUR":
         raise ConfigError(path, "prices", name, f"the book's currency is {book.currency}: the study's columns are "
                           "in euro (*_eur); give a price book with currency EUR")
@@ -186,7 +172,7 @@ def _price_book(spec: ParallelHybridStudySpec, path: Path) -> tuple[PriceBook, P
             raise ConfigError(path, "prices", name, f"the book lacks '{entry}' ({err.allowed})") from None
     if values["finance.service_life_h"] <= 0:
         raise ConfigError(path, "prices", name, "the book's finance.service_life_h must be > 0 h")
-    return book, price_book_path(where), values
+    return book, book_file, values
 
 
 def _units(spec: ParallelHybridStudySpec, tractors: TractorSet, book: dict[str, float],

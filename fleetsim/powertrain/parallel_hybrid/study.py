@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fleetsim.economics import capex_b2022, co2_kg, life_cycle_cost, payback_years
+from fleetsim.powertrain.parallel_hybrid.components import thermal_equivalent_torque_nm
 from fleetsim.powertrain.parallel_hybrid.cycles import (
     RPM_TO_RAD_S,
     calibrated_efficiency,
@@ -125,10 +126,6 @@ def design_variant(tractors: TractorSet, tractor_name: str, variant: str, engine
     rated_nm, peak_nm = machine_rating_nm(results, 1.0, tractor.tau_s)
     w = [c.speed_rad_s for c in cycles]
     power_kw = [r.t_em_nm * s / 1000.0 for r, s in zip(results, w, strict=True)]
-    from fleetsim.powertrain.parallel_hybrid.components import (
-        thermal_equivalent_torque_nm,
-    )
-
     rated_kw = max(float(thermal_equivalent_torque_nm(p, 1.0, tractor.tau_s).max()) for p in power_kw)  # (§V-B)
     return VariantDesign(tractor_name, variant, engine_kw, battery_kwh, rated_kw,
                          max(float(np.abs(p).max()) for p in power_kw), rated_nm, peak_nm,

@@ -14,11 +14,18 @@ package registers the built-ins.
 
 from __future__ import annotations
 
-from fleetsim.sim.supplies.base import ChargerBank, FifoPool, ScheduledBank, Supply, SupplyBase, SupplyContext
+from fleetsim.sim.supplies.base import (
+    ChargerBank,
+    FifoPool,
+    ScheduledBank,
+    Supply,
+    SupplyBase,
+    SupplyContext,
+)
 from fleetsim.sim.supplies.conductive import ConductiveCharging
 from fleetsim.sim.supplies.exchange import Battery, BatteryExchange
-from fleetsim.sim.supplies.pump import DieselPump
 from fleetsim.sim.supplies.mobile import MobileExchange
+from fleetsim.sim.supplies.pump import DieselPump
 from fleetsim.sim.supplies.pump_and_charger import PumpAndCharger
 from fleetsim.sim.supplies.registry import (
     SUPPLIES,

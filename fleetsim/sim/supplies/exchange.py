@@ -29,7 +29,12 @@ from fleetsim.exceptions import InvariantError
 from fleetsim.physics.energy import charge_time_h, grid_energy_kwh
 from fleetsim.powertrain.base import Store
 from fleetsim.sim.ledger import CHARGE, CHARGE_QUEUE
-from fleetsim.sim.supplies.base import FifoPool, ScheduledBank, SupplyBase, SupplyContext
+from fleetsim.sim.supplies.base import (
+    FifoPool,
+    ScheduledBank,
+    SupplyBase,
+    SupplyContext,
+)
 from fleetsim.sim.supplies.registry import register_supply
 
 
@@ -97,17 +102,20 @@ class BatteryExchange(SupplyBase):
     def initial_energy(self, n_vehicles: int) -> Store:
         return Store(battery_kwh=self.full.battery_kwh * self.n_total)
 
+    def off_vehicle_batteries(self) -> list[Battery]:
+        """Every battery not in a vehicle: full in the store, charging, being fitted (a mobile exchange adds those
+        on its service vehicles)."""
+        return [*self.store_full.free, *self.charging_batteries.values(), *self.swapping.values()]
+
     def stored_energy(self, vehicles) -> Store:
         total = sum(v.store.battery_kwh for v in vehicles)
-        total += sum(b.store.battery_kwh for b in self.store_full.free)
-        total += sum(b.store.battery_kwh for b in self.charging_batteries.values())
-        total += sum(b.store.battery_kwh for b in self.swapping.values())
+        total += sum(b.store.battery_kwh for b in self.off_vehicle_batteries())
         return Store(battery_kwh=total)
 
     def check(self, vehicles) -> None:
+        vehicles = list(vehicles)
         self.chargers.check("charger")
-        ids = ([v.battery.id for v in vehicles] + [b.id for b in self.store_full.free] + list(self.charging_batteries)
-               + list(self.swapping))
+        ids = [v.battery.id for v in vehicles] + [b.id for b in self.off_vehicle_batteries()]
         if len(ids) != self.n_total or len(set(ids)) != self.n_total:
             raise InvariantError(
                 f"battery count not conserved: {len(ids)} batteries found ({len(set(ids))} distinct), "

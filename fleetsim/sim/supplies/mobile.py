@@ -31,9 +31,7 @@ from typing import Any
 import simpy
 
 from fleetsim.config.schema import MobileExchangeSpec
-from fleetsim.exceptions import InvariantError
 from fleetsim.physics.energy import grid_energy_kwh
-from fleetsim.powertrain.base import Store
 from fleetsim.sim.ledger import CHARGE, CHARGE_QUEUE, IDLE, TRANSPORT
 from fleetsim.sim.supplies.base import SupplyContext
 from fleetsim.sim.supplies.exchange import Battery, BatteryExchange
@@ -119,9 +117,6 @@ class MobileExchange(BatteryExchange):
         ledger.enter_queue()
         req.stopped.succeed()
         yield req.served
-
-    def close(self, end_h: float) -> None:
-        """The season ends: a tractor still waiting in the field books no wait (its replenishment never came)."""
 
     # ------------------------------------------------------------------ the service vehicles
     def _drive(self, row: int, distance_km: float):
@@ -249,18 +244,6 @@ class MobileExchange(BatteryExchange):
             self._charge(b, self.full.battery_kwh - b.store.battery_kwh, now)
 
     # ------------------------------------------------------------------ the run's checks
-    def stored_energy(self, vehicles) -> Store:
-        total = super().stored_energy(vehicles).battery_kwh
-        return Store(battery_kwh=total + sum(b.store.battery_kwh for b in self.on_service.values()))
-
-    def check(self, vehicles) -> None:
-        vehicles = list(vehicles)
-        self.chargers.check("charger")
-        ids = ([v.battery.id for v in vehicles] + [b.id for b in self.store_full.free] + list(self.charging_batteries)
-               + list(self.swapping) + list(self.on_service))
-        if len(ids) != self.n_total or len(set(ids)) != self.n_total:
-            raise InvariantError(
-                f"battery count not conserved: {len(ids)} batteries found ({len(set(ids))} distinct), "
-                f"{self.n_total} in the system ({len(vehicles)} tractors + {self.n_station} spare; "
-                f"{len(self.charging_batteries)} charging, {len(self.on_service)} on service vehicles)"
-            )
+    def off_vehicle_batteries(self) -> list[Battery]:
+        """The station's batteries and those on the service vehicles (full or depleted)."""
+        return [*super().off_vehicle_batteries(), *self.on_service.values()]
